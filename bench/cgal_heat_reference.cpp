@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
     heat.clear_sources();
     heat.add_source(sources[k]);
     heat.estimate_geodesic_distances(dist);
-    for (Vertex v : mesh.vertices()) fields[static_cast<std::size_t>(v) * sources.size() + k] = dist[v];
+    for (Vertex v : mesh.vertices())
+      fields[static_cast<std::size_t>(v) * sources.size() + k] = dist[v];
   }
 
   std::string out = "vertex";

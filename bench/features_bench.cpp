@@ -3,8 +3,6 @@
 // $WS_MODELS_DIR.
 #include <benchmark/benchmark.h>
 
-#include "bench_models.h"
-
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_models.h"
 #include "wiresculpt/features/curvature.h"
 #include "wiresculpt/features/feature_lines.h"
 #include "wiresculpt/features/view.h"

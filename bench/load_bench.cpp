@@ -2,15 +2,13 @@
 // their medians can be read separately. Models come from ../shared/models or $WS_MODELS_DIR.
 #include <benchmark/benchmark.h>
 
-#include "bench_models.h"
-
 #include <algorithm>
-
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "bench_models.h"
 #include "wiresculpt/mesh/io.h"
 #include "wiresculpt/mesh/repair.h"
 #include "wiresculpt/mesh/working_mesh.h"
@@ -47,9 +45,12 @@ void BM_Remesh(benchmark::State& state, std::filesystem::path file) {
 const bool registered = [] {
   for (const auto& f : model_files()) {
     const std::string name = f.stem().string();
-    benchmark::RegisterBenchmark(("read/" + name).c_str(), BM_Read, f)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("repair/" + name).c_str(), BM_Repair, f)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("remesh/" + name).c_str(), BM_Remesh, f)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("read/" + name).c_str(), BM_Read, f)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("repair/" + name).c_str(), BM_Repair, f)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("remesh/" + name).c_str(), BM_Remesh, f)
+        ->Unit(benchmark::kMillisecond);
   }
   return true;
 }();

@@ -25,7 +25,8 @@ Bumpy bumpy_sphere(const std::vector<Vec3>& dirs, double h = 0.6, int subdivisio
   for (int v = 0; v < b.mesh.num_vertices(); ++v) {
     const Vec3 p = b.mesh.vertex(v).normalized();
     double r = 1.0;
-    for (const Vec3& d : dirs) r += h * std::exp(-(p - d.normalized()).squaredNorm() / (2 * 0.12 * 0.12));
+    for (const Vec3& d : dirs)
+      r += h * std::exp(-(p - d.normalized()).squaredNorm() / (2 * 0.12 * 0.12));
     b.mesh.V.row(v) = (r * p).transpose();
   }
   for (const Vec3& d : dirs) {
@@ -39,8 +40,8 @@ Bumpy bumpy_sphere(const std::vector<Vec3>& dirs, double h = 0.6, int subdivisio
   return b;
 }
 
-const std::vector<Vec3> kSix{Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
-                             Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+const std::vector<Vec3> kSix{Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                             Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
 
 struct Fixture {
   Bumpy shape;
@@ -85,7 +86,8 @@ TEST(Search, EveryCandidateIsClosedAndVisitsEverySite) {
   const std::vector<WirePath> wires = multi_path_search(fx.input, opt);
   ASSERT_GE(wires.size(), 2u);
   EXPECT_LE(static_cast<int>(wires.size()), opt.beam_width);
-  for (const WirePath& w : wires) expect_valid_closed_wire(w, fx.graph, 6, fx.input.mean_edge_length);
+  for (const WirePath& w : wires)
+    expect_valid_closed_wire(w, fx.graph, 6, fx.input.mean_edge_length);
   for (std::size_t i = 1; i < wires.size(); ++i) EXPECT_LE(wires[i - 1].score(), wires[i].score());
   // The wire passes through every site vertex.
   for (const WirePath& w : wires)

@@ -89,7 +89,8 @@ TEST(SurfaceGraph, BlockedVerticesAreAvoided) {
   const TriMesh m = grid(n);
   const SurfaceGraph g(m);
   std::vector<char> blocked(m.num_vertices(), 0);
-  for (int j = 0; j < n; ++j) blocked[j * (n + 1) + 3] = 1;  // a wall at x = 3 with a gap at the top
+  for (int j = 0; j < n; ++j)
+    blocked[j * (n + 1) + 3] = 1;  // a wall at x = 3 with a gap at the top
   const int src = 0;
   const ShortestPathTree t = warped_dijkstra(g, std::span(&src, 1), Warp{}, {}, 0, blocked);
   for (int v : trace_path(t, 6)) EXPECT_FALSE(blocked[v]);

@@ -62,7 +62,8 @@ TEST(Svg, SilhouetteOfAnnulusIsOuterCircleAndHole) {
 TEST(Svg, SilhouetteSeenEdgeOnIsThin) {
   const TriMesh m = annulus(0.5, 1.0, 64, 4);
   // Seen from the side, the flat annulus projects to a segment: nearly zero area.
-  const auto loops = silhouette_outline(m, [](const Vec3& p) { return Vec2(p.x(), p.z()); }, 200);
+  const auto loops = silhouette_outline(
+      m, [](const Vec3& p) { return Vec2(p.x(), p.z()); }, 200);
   double area = 0.0;
   for (const auto& l : loops) area += std::abs(signed_area(l));
   EXPECT_LT(area, 0.05);
@@ -99,8 +100,8 @@ TEST(Colormap, BlueLowRedHighGreyForNonFinite) {
   Eigen::VectorXd v(4);
   v << 0.0, 1.0, 5.0, std::nan("");
   const Eigen::MatrixX3d c = colorize(v, 0.0, 1.0);
-  EXPECT_GT(c(0, 2), c(0, 0));  // low: blue dominates
-  EXPECT_GT(c(1, 0), c(1, 2));  // high: red dominates
+  EXPECT_GT(c(0, 2), c(0, 0));    // low: blue dominates
+  EXPECT_GT(c(1, 0), c(1, 2));    // high: red dominates
   EXPECT_EQ(c.row(2), c.row(1));  // clamped above hi
   EXPECT_EQ(c(3, 0), 0.5);
   EXPECT_EQ(c(3, 1), 0.5);

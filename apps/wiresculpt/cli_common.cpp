@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/core/format.h"
 
 namespace ws::cli {
 
@@ -206,20 +207,7 @@ void ProgressDisplay::on_log(LogLevel level, std::string_view message) {
                static_cast<int>(message.size()), message.data());
 }
 
-std::string fixed_decimals(double v, int decimals) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-
-void prepare_output_dir(const std::filesystem::path& dir) {
-  std::error_code ec;
-  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
-    throw OptionError("output " + dir.string() + " exists and is not a folder");
-  std::filesystem::create_directories(dir, ec);
-  if (ec)
-    throw OptionError("cannot create the output folder " + dir.string() + ": " + ec.message());
-}
+std::string fixed_decimals(double v, int decimals) { return format_fixed(v, decimals); }
 
 void check_output_path(const std::filesystem::path& output, const std::filesystem::path& input) {
   std::error_code ec;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "wiresculpt/core/files.h"
 #include "wiresculpt/core/progress.h"
 #include "wiresculpt/pipeline/model.h"
 
@@ -83,17 +84,14 @@ class ProgressDisplay {
   std::chrono::steady_clock::time_point start_, stage_start_, last_draw_;
 };
 
-// Makes sure the folder of an output file exists and that the output would not overwrite the
-// input model. Throws OptionError naming the path.
 // A point as a JSON array [x, y, z].
 inline nlohmann::json json_vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 // v with a fixed number of decimals, for tables and reports ("%.*f").
 std::string fixed_decimals(double v, int decimals);
 
-// Creates the output folder if needed; throws OptionError when it is a file or cannot be made.
-void prepare_output_dir(const std::filesystem::path& dir);
-
+// Makes sure the folder of an output file exists and that the output would not overwrite the
+// input model. Throws OptionError naming the path.
 void check_output_path(const std::filesystem::path& output, const std::filesystem::path& input);
 
 }  // namespace ws::cli

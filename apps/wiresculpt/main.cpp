@@ -1,5 +1,6 @@
 // wiresculpt: the command-line front end over the wiresculpt library.
-// Exit codes: 0 success, 2 bad input or options, 1 internal error, 130 cancelled.
+// Exit codes: 0 success, 2 bad input, options or an output that cannot be written, 1 internal
+// error, 130 cancelled.
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
@@ -51,6 +52,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const ws::OptionError& e) {
     std::fprintf(stderr, "wiresculpt: error: %s\n", e.what());
+    return 2;
+  } catch (const ws::OutputError& e) {
+    std::fprintf(stderr, "wiresculpt: error: cannot write %s\n", e.what());
     return 2;
   } catch (const std::bad_alloc&) {
     std::fputs("wiresculpt: internal error: out of memory\n", stderr);

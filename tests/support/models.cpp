@@ -1,8 +1,9 @@
 #include "support/models.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <cstdlib>
-#include <unistd.h>
 
 namespace ws::test {
 
@@ -25,9 +26,9 @@ std::filesystem::path bundled_spot() {
 
 std::filesystem::path temp_dir(const std::string& tag) {
   static std::atomic<int> counter{0};
-  const std::filesystem::path p = std::filesystem::temp_directory_path() /
-                                  ("wiresculpt_test_" + tag + "_" + std::to_string(getpid()) +
-                                   "_" + std::to_string(counter++));
+  const std::filesystem::path p =
+      std::filesystem::temp_directory_path() /
+      ("wiresculpt_test_" + tag + "_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;

@@ -22,6 +22,6 @@ std::filesystem::path temp_dir(const std::string& tag);
 
 }  // namespace ws::test
 
-#define WS_REQUIRE_SHARED_MODEL(var, name)                                          \
-  const std::filesystem::path var = ::ws::test::shared_model(name);                \
+#define WS_REQUIRE_SHARED_MODEL(var, name)                          \
+  const std::filesystem::path var = ::ws::test::shared_model(name); \
   if (var.empty()) GTEST_SKIP() << "shared model " << (name) << " not available"

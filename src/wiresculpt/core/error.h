@@ -40,10 +40,32 @@ class InputError : public Error {
   FileLocation where_;
 };
 
-// A user-given option is out of range or inconsistent with the others.
+// A user-given option is out of range or inconsistent with the others. When the problem is one
+// option's, key() is its params key ("a", "a-star", "K", as in a params file) and the message
+// starts with that key ("a must be in [0, 2], got 3"); a front end may show the key as its own
+// name for the option (the CLI shows "--a"). key() is empty for problems of no single option.
 class OptionError : public Error {
  public:
-  using Error::Error;
+  explicit OptionError(const std::string& message) : Error(message) {}
+  OptionError(std::string key, const std::string& message) : Error(message), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+// An output file or folder cannot be written. what() is "PATH: reason", the reason as the
+// operating system gives it (no space left on device, permission denied).
+class OutputError : public Error {
+ public:
+  OutputError(std::string path, std::string reason)
+      : Error(path + ": " + reason), path_(std::move(path)), reason_(std::move(reason)) {}
+  const std::string& path() const { return path_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string path_;
+  std::string reason_;
 };
 
 // A numerical solve failed (factorization not positive definite, NaN in a result).

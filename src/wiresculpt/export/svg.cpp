@@ -109,10 +109,14 @@ struct ProjectedGrid {
     const double area =
         (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
     if (std::abs(area) < 1e-14) return false;
-    const int i0 = std::max(0, static_cast<int>(std::floor(std::min({p[0].x(), p[1].x(), p[2].x()}))));
-    const int i1 = std::min(w - 1, static_cast<int>(std::ceil(std::max({p[0].x(), p[1].x(), p[2].x()}))));
-    const int j0 = std::max(0, static_cast<int>(std::floor(std::min({p[0].y(), p[1].y(), p[2].y()}))));
-    const int j1 = std::min(h - 1, static_cast<int>(std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}))));
+    const int i0 =
+        std::max(0, static_cast<int>(std::floor(std::min({p[0].x(), p[1].x(), p[2].x()}))));
+    const int i1 =
+        std::min(w - 1, static_cast<int>(std::ceil(std::max({p[0].x(), p[1].x(), p[2].x()}))));
+    const int j0 =
+        std::max(0, static_cast<int>(std::floor(std::min({p[0].y(), p[1].y(), p[2].y()}))));
+    const int j1 =
+        std::min(h - 1, static_cast<int>(std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}))));
     bool any = false;
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
@@ -252,11 +256,13 @@ std::vector<Polygon2> silhouette_outline(const TriMesh& mesh,
   std::vector<char> filled(static_cast<std::size_t>(w) * h, 0);
   auto at = [&](int i, int j) -> char& { return filled[static_cast<std::size_t>(j) * w + i]; };
   for (int f = 0; f < mesh.num_faces(); ++f) {
-    const bool any = grid.for_cells_in_face(mesh, f, [&](int i, int j, const Vec3&) { at(i, j) = 1; });
+    const bool any =
+        grid.for_cells_in_face(mesh, f, [&](int i, int j, const Vec3&) { at(i, j) = 1; });
     // Triangles smaller than a cell still mark the cell they fall in.
     if (!any) {
       const Vec2 c = (grid.q[mesh.F(f, 0)] + grid.q[mesh.F(f, 1)] + grid.q[mesh.F(f, 2)]) / 3.0;
-      at(std::clamp(static_cast<int>(c.x()), 0, w - 1), std::clamp(static_cast<int>(c.y()), 0, h - 1)) = 1;
+      at(std::clamp(static_cast<int>(c.x()), 0, w - 1),
+         std::clamp(static_cast<int>(c.y()), 0, h - 1)) = 1;
     }
   }
 

@@ -11,7 +11,6 @@
 
 namespace ws {
 
-using Vec2 = Eigen::Vector2d;
 using Polygon2 = std::vector<Vec2>;
 
 // An SVG document in user units (y down, as SVG has it). Coordinates are written with 2 decimals.

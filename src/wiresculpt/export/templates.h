@@ -109,8 +109,8 @@ struct PointMark {
 struct TemplateLayout {
   TemplateView view = TemplateView::kFront;
   ProjectionAxes axes;
-  double length_mm = 0.0;                                   // wire length
-  Vec2 sheet_size = Vec2::Zero();                           // the whole drawing, mm
+  double length_mm = 0.0;          // wire length
+  Vec2 sheet_size = Vec2::Zero();  // the whole drawing, mm
   // The box of the curve (and of the contacts and tight spots) on the sheet.
   Vec2 curve_min = Vec2::Zero(), curve_max = Vec2::Zero();
   std::vector<Vec2> curve;  // the projected wire, closed (the start not repeated), <= 0.5 mm

@@ -33,8 +33,6 @@
 
 namespace ws {
 
-using Vec2 = Eigen::Vector2d;
-
 enum class UpAxis { kY, kZ };
 
 // A viewing direction: azimuth and elevation in degrees as described above. `name` is the preset

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/core/union_find.h"
 #include "wiresculpt/geometry/heat_geodesics.h"
 #include "wiresculpt/geometry/operators.h"
 #include "wiresculpt/mesh/closest_point.h"
@@ -44,22 +45,12 @@ struct Components {
 
 Components vertex_components(const TriMesh& mesh) {
   const int nv = mesh.num_vertices();
-  std::vector<int> parent(nv);
-  for (int i = 0; i < nv; ++i) parent[i] = i;
-  const std::function<int(int)> find = [&](int i) {
-    while (parent[i] != i) {
-      parent[i] = parent[parent[i]];
-      i = parent[i];
-    }
-    return i;
-  };
+  UnionFind sets(nv);
   std::vector<char> in_face(nv, 0);
   for (int f = 0; f < mesh.num_faces(); ++f) {
     for (int k = 0; k < 3; ++k) {
       in_face[mesh.F(f, k)] = 1;
-      const int a = find(mesh.F(f, k));
-      const int b = find(mesh.F(f, (k + 1) % 3));
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      sets.unite(mesh.F(f, k), mesh.F(f, (k + 1) % 3));
     }
   }
   Components c;
@@ -67,7 +58,7 @@ Components vertex_components(const TriMesh& mesh) {
   std::vector<int> label(nv, -1);
   for (int i = 0; i < nv; ++i) {
     if (!in_face[i]) continue;
-    const int r = find(i);
+    const int r = sets.find(i);
     if (label[r] < 0) label[r] = c.count++;
     c.of_vertex[i] = label[r];
   }

@@ -428,30 +428,6 @@ ReadResult read_mesh_from_memory(std::span<const std::byte> data, MeshFormat for
   return read_impl(text, format, name, {}, options, progress);
 }
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
-  static std::atomic<unsigned> counter{0};
-  const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
-  const std::filesystem::path tmp =
-      dir / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()) + "_" +
-             std::to_string(counter++));
-  auto fail = [&](const std::string& why) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw Error("cannot write " + path.string() + ": " + why);
-  };
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) fail(std::strerror(errno));
-  const std::size_t written = std::fwrite(contents.data(), 1, contents.size(), f);
-  const int write_errno = errno;
-  const bool flushed = std::fflush(f) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (written != contents.size() || !flushed || !closed)
-    fail(std::strerror(write_errno ? write_errno : EIO));
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) fail(ec.message());
-}
-
 void write_obj(const std::filesystem::path& path, const TriMesh& mesh) {
   write_file_atomically(path, io_detail::obj_contents(mesh));
 }

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "wiresculpt/core/files.h"  // write_file_atomically, used by the writers below
 #include "wiresculpt/core/progress.h"
 #include "wiresculpt/mesh/tri_mesh.h"
 
@@ -38,7 +39,7 @@ struct ReadOptions {
 };
 
 struct ReadResult {
-  TriMesh mesh;                       // as read: vertices in file order, polygons triangulated
+  TriMesh mesh;  // as read: vertices in file order, polygons triangulated
   MeshFormat format = MeshFormat::kObj;
   std::size_t polygons_read = 0;      // faces as the file states them, before triangulation
                                       // (for PLY strips and glTF: the triangles they encode)
@@ -64,9 +65,5 @@ void write_off(const std::filesystem::path& path, const TriMesh& mesh);
 void write_stl(const std::filesystem::path& path, const TriMesh& mesh, bool binary = true);
 void write_ply(const std::filesystem::path& path, const TriMesh& mesh, bool binary = true,
                const Eigen::MatrixX3d& vertex_colors = {});
-
-// Writes `contents` to `path` atomically (temporary file in the same folder, then rename).
-// Throws ws::Error naming the path when it cannot.
-void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
 
 }  // namespace ws

@@ -5,6 +5,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "wiresculpt/core/union_find.h"
+
 namespace ws {
 
 BoundingBox bounding_box(const Eigen::MatrixX3d& V) {
@@ -108,18 +110,6 @@ EdgeTopology::EdgeTopology(const TriMesh& mesh) {
   }
 }
 
-namespace {
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) { parent[find(a)] = find(b); }
-};
-}  // namespace
-
 std::vector<int> face_components(const TriMesh& mesh, int* num_components) {
   UnionFind uf(mesh.num_vertices());
   for (int f = 0; f < mesh.num_faces(); ++f) {
@@ -143,7 +133,8 @@ MeshTopology mesh_topology(const TriMesh& mesh) {
   const std::vector<int> comp = face_components(mesh, &t.components);
   const EdgeTopology topo(mesh);
 
-  std::vector<int> nv(t.components, 0), ne(t.components, 0), nf(t.components, 0), nb(t.components, 0);
+  std::vector<int> nv(t.components, 0), ne(t.components, 0), nf(t.components, 0),
+      nb(t.components, 0);
   std::vector<int> vertex_comp(mesh.num_vertices(), -1);
   for (int f = 0; f < mesh.num_faces(); ++f) {
     ++nf[comp[f]];

@@ -3,14 +3,13 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <vector>
 
-namespace ws {
+#include "wiresculpt/core/types.h"
 
-using Vec3 = Eigen::Vector3d;
+namespace ws {
 
 struct TriMesh {
   Eigen::MatrixX3d V;  // #V by 3 vertex positions, in the input's units
@@ -61,9 +60,11 @@ double mean_edge_length(const TriMesh& mesh);
 struct EdgeTopology {
   // #E by 2, each edge (i, j) with i < j, ordered by i.
   std::vector<std::array<int, 2>> edges;
-  // #F by 3: face_edges[f][k] is the edge opposite corner k, i.e. between F(f,(k+1)%3) and F(f,(k+2)%3).
+  // #F by 3: face_edges[f][k] is the edge opposite corner k, i.e. between F(f,(k+1)%3) and
+  // F(f,(k+2)%3).
   std::vector<std::array<int, 3>> face_edges;
-  // #E: the (up to two) faces on each edge, -1 where missing. Non-manifold edges keep the first two.
+  // #E: the (up to two) faces on each edge, -1 where missing. Non-manifold edges keep the first
+  // two.
   std::vector<std::array<int, 2>> edge_faces;
   // #E: number of faces incident to each edge (1 on a boundary, 2 inside, more if non-manifold).
   std::vector<int> edge_face_count;

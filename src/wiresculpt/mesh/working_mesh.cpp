@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/core/union_find.h"
 #include "wiresculpt/mesh/closest_point.h"
 #include "wiresculpt/mesh/repair.h"
 
@@ -65,22 +66,13 @@ bool is_clean_manifold(const TriMesh& mesh) {
     }
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-    std::vector<int> parent(nodes.size());
-    for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-    auto find = [&](int x) {
-      while (parent[x] != x) x = parent[x] = parent[parent[x]];
-      return x;
-    };
+    UnionFind link_sets(static_cast<int>(nodes.size()));
     auto id = [&](int n) {
       return static_cast<int>(std::lower_bound(nodes.begin(), nodes.end(), n) - nodes.begin());
     };
     int sets = static_cast<int>(nodes.size());
     for (const auto& s : l) {
-      const int a = find(id(s[0])), b = find(id(s[1]));
-      if (a != b) {
-        parent[a] = b;
-        --sets;
-      }
+      if (link_sets.unite(id(s[0]), id(s[1]))) --sets;
     }
     if (sets != 1) return false;
   }

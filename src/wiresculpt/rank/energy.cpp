@@ -26,10 +26,12 @@ double mass_norm(const Eigen::VectorXd& f, const Eigen::VectorXd& mass) {
   return std::sqrt((f.array().square() * mass.array()).sum());
 }
 
-WireEnergy wire_energy(const Eigen::VectorXd& distance_to_wire, const Eigen::VectorXd& piece_field_sum,
-                       const Eigen::VectorXd& feature_field, const Eigen::VectorXd& mass,
-                       double mean_edge_length, const RankOptions& options) {
-  const Eigen::VectorXd fp = gaussian_field(distance_to_wire, options.sigma_factor * mean_edge_length);
+WireEnergy wire_energy(const Eigen::VectorXd& distance_to_wire,
+                       const Eigen::VectorXd& piece_field_sum, const Eigen::VectorXd& feature_field,
+                       const Eigen::VectorXd& mass, double mean_edge_length,
+                       const RankOptions& options) {
+  const Eigen::VectorXd fp =
+      gaussian_field(distance_to_wire, options.sigma_factor * mean_edge_length);
   WireEnergy e;
   const double nf = mass_norm(feature_field, mass);
   const double np = mass_norm(fp, mass);

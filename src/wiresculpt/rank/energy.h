@@ -35,8 +35,9 @@ double mass_norm(const Eigen::VectorXd& f, const Eigen::VectorXd& mass);
 
 // The energy of a wire from its distance field and its per-piece field sum (both per vertex),
 // the feature field F_f and the mass diagonal.
-WireEnergy wire_energy(const Eigen::VectorXd& distance_to_wire, const Eigen::VectorXd& piece_field_sum,
-                       const Eigen::VectorXd& feature_field, const Eigen::VectorXd& mass,
-                       double mean_edge_length, const RankOptions& options);
+WireEnergy wire_energy(const Eigen::VectorXd& distance_to_wire,
+                       const Eigen::VectorXd& piece_field_sum, const Eigen::VectorXd& feature_field,
+                       const Eigen::VectorXd& mass, double mean_edge_length,
+                       const RankOptions& options);
 
 }  // namespace ws

@@ -1,36 +1,16 @@
-// The working mesh's vertices and edges as a graph, and shortest paths on the warped surface
-// (METHOD.md §5-6): edge ij has length l_ij on the surface and (w_i + w_j) / (w*_i + w*_j) * l_ij
-// on the warped surface, with w the attraction and w* the repulsion weights per vertex.
+// Shortest paths on the warped surface (METHOD.md §5-6) over the mesh's SurfaceGraph: edge ij has
+// length l_ij on the surface and (w_i + w_j) / (w*_i + w*_j) * l_ij on the warped surface, with w
+// the attraction and w* the repulsion weights per vertex.
 #pragma once
 
 #include <Eigen/Core>
 #include <span>
 #include <vector>
 
+#include "wiresculpt/mesh/surface_graph.h"
 #include "wiresculpt/mesh/tri_mesh.h"
 
 namespace ws {
-
-// Undirected vertex graph in compressed (CSR) form, neighbours sorted by index.
-class SurfaceGraph {
- public:
-  explicit SurfaceGraph(const TriMesh& mesh);
-
-  int num_vertices() const { return static_cast<int>(offsets_.size()) - 1; }
-  std::span<const int> neighbors(int v) const {
-    return {neighbors_.data() + offsets_[v], neighbors_.data() + offsets_[v + 1]};
-  }
-  std::span<const double> lengths(int v) const {
-    return {lengths_.data() + offsets_[v], lengths_.data() + offsets_[v + 1]};
-  }
-  // Length of edge (a, b); -1 when a and b are not adjacent.
-  double edge_length(int a, int b) const;
-
- private:
-  std::vector<int> offsets_;
-  std::vector<int> neighbors_;
-  std::vector<double> lengths_;
-};
 
 // Per-vertex weights for the warped lengths. An empty repulsion vector means w* = 1 everywhere
 // (attraction alone: (w_i + w_j) / 2 * l_ij); an empty attraction vector means w = 1.
