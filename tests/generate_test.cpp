@@ -177,10 +177,10 @@ TEST(Generate, InvalidOptionsAreRefused) {
   o.search.k_nearest = 0;
   EXPECT_THROW(o.validate(), OptionError);
   o = GenerateOptions{};
-  o.search.warp.a = 2.5;
+  o.features.attraction.a = 2.5;
   EXPECT_THROW(o.validate(), OptionError);
   o = GenerateOptions{};
-  o.search.warp.a_star = 2.0;
+  o.search.repulsion.a_star = 2.0;
   EXPECT_THROW(o.validate(), OptionError);
   o = GenerateOptions{};
   o.rank.lambda = -1;
@@ -245,8 +245,8 @@ std::vector<std::filesystem::path> effect_models() {
 TEST(GenerateEffects, LargerAttractionRaisesFeatureCoverage) {
   const auto files = effect_models();
   GenerateOptions lo = quick_options(), hi = quick_options();
-  lo.search.warp.a = 0.3;
-  hi.search.warp.a = 1.95;
+  lo.features.attraction.a = 0.3;
+  hi.features.attraction.a = 1.95;
   auto coverage = [](const GenRun&, const Candidate& c) { return c.metrics.feature_coverage; };
   const double c_lo = mean_metric(files, lo, coverage), c_hi = mean_metric(files, hi, coverage);
   EXPECT_GT(c_hi, c_lo + 0.05) << "a = 0.3: " << c_lo << ", a = 1.95: " << c_hi;
@@ -255,8 +255,8 @@ TEST(GenerateEffects, LargerAttractionRaisesFeatureCoverage) {
 TEST(GenerateEffects, LargerRepulsionLowersRedundancy) {
   const auto files = effect_models();
   GenerateOptions lo = quick_options(), hi = quick_options();
-  lo.search.warp.a_star = 0.0;
-  hi.search.warp.a_star = 1.98;
+  lo.search.repulsion.a_star = 0.0;
+  hi.search.repulsion.a_star = 1.98;
   auto redundancy = [](const GenRun&, const Candidate& c) { return c.metrics.redundancy; };
   const double r_lo = mean_metric(files, lo, redundancy), r_hi = mean_metric(files, hi, redundancy);
   EXPECT_LT(r_hi, r_lo) << "a* = 0: " << r_lo << ", a* = 1.98: " << r_hi;
@@ -287,10 +287,10 @@ TEST(GenerateEffects, ZeroSteepnessGivesNearlyGeodesicPieces) {
   GenerateOptions flat = quick_options(), steep = quick_options();
   // No repulsion and no site edges, so only the attraction shapes the pieces (as in the design
   // document's figure of (a, b)).
-  flat.search.warp.a_star = steep.search.warp.a_star = 0.0;
+  flat.search.repulsion.a_star = steep.search.repulsion.a_star = 0.0;
   flat.search.site_edge_length = steep.search.site_edge_length = 0.0;
-  flat.search.warp.b = 0.0;
-  steep.search.warp.b = 0.5;
+  flat.features.attraction.b = 0.0;
+  steep.features.attraction.b = 0.5;
   const double d_flat = mean_metric(files, flat, piece_detour);
   const double d_steep = mean_metric(files, steep, piece_detour);
   EXPECT_LT(d_flat, 1.01) << "b = 0 pieces are " << d_flat << " x the shortest path";

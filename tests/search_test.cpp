@@ -154,10 +154,7 @@ TEST(Search, InvalidOptionsAreRefused) {
   o.k_nearest = 0;
   EXPECT_THROW(multi_path_search(fx.input, o), OptionError);
   o = {};
-  o.warp.a = 2.5;
-  EXPECT_THROW(multi_path_search(fx.input, o), OptionError);
-  o = {};
-  o.warp.a_star = 2.0;
+  o.repulsion.a_star = 2.0;
   EXPECT_THROW(multi_path_search(fx.input, o), OptionError);
 }
 

@@ -45,22 +45,24 @@ TEST(Weights, WarpedLengthFormula) {
   EXPECT_DOUBLE_EQ(warped_length(2.0, 1.0, 1.0, 0.5, 0.5), 4.0);
 }
 
-TEST(Weights, OptionsAreValidated) {
-  WarpOptions o;
+TEST(Weights, OptionsAreValidatedAndNamedByTheirKeys) {
+  AttractionOptions o;
   EXPECT_NO_THROW(o.validate());
   o.a = 2.5;
   EXPECT_THROW(o.validate(), OptionError);
   o = {};
-  o.a_star = 2.0;  // must be < 2: w* = 0 on the path would make warped lengths infinite
-  try {
-    o.validate();
-    FAIL();
-  } catch (const OptionError& e) {
-    EXPECT_NE(std::string(e.what()).find("--a-star"), std::string::npos);
-  }
-  o = {};
   o.b = -1.0;
   EXPECT_THROW(o.validate(), OptionError);
+  RepulsionOptions r;
+  EXPECT_NO_THROW(r.validate());
+  r.a_star = 2.0;  // must be < 2: w* = 0 on the path would make warped lengths infinite
+  try {
+    r.validate();
+    FAIL();
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.key(), "a-star");
+    EXPECT_EQ(std::string(e.what()).rfind("a-star must be in [0, 2)", 0), 0u) << e.what();
+  }
 }
 
 }  // namespace

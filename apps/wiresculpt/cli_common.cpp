@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "cli_params.h"
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/core/format.h"
 
@@ -25,11 +26,6 @@ namespace {
 extern "C" void handle_signal(int) { cancel_flag().store(true); }
 }  // namespace
 
-std::atomic<int>& writing_files() {
-  static std::atomic<int> n{0};
-  return n;
-}
-
 void install_signal_handlers() {
   std::signal(SIGINT, handle_signal);
   std::signal(SIGTERM, handle_signal);
@@ -42,7 +38,8 @@ void install_signal_handlers() {
   std::thread([] {
     while (!cancel_flag().load()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::this_thread::sleep_for(std::chrono::milliseconds(700));
-    while (writing_files().load() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    while (writes_in_progress().load() > 0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     std::fputs("\nwiresculpt: cancelled; no output written\n", stderr);
     std::_Exit(130);
   }).detach();
@@ -61,94 +58,10 @@ void add_common_options(CLI::App& cmd, CommonOptions& options) {
   cmd.add_flag("-q,--quiet", options.quiet, "Do not print informational messages");
 }
 
-void add_model_options(CLI::App& cmd, ModelOptions& options) {
-  cmd.add_option("--resolution", options.working.resolution,
-                 "Working-mesh resolution rho: target edge length = bounding-box diagonal / rho")
-      ->check(CLI::Range(10.0, 2000.0))
-      ->capture_default_str();
-  cmd.add_flag("!--no-remesh", options.working.remesh,
-               "Use the repaired input as the working mesh (no isotropic remeshing)");
-  const std::map<std::string, bool> components{{"largest", false}, {"all", true}};
-  cmd.add_option("--components", options.repair.keep_all_components,
-                 "Connected components to keep: largest (by area) or all")
-      ->transform(CLI::CheckedTransformer(components, CLI::ignore_case))
-      ->default_str("largest");
-  cmd.add_option("--max-faces", options.read.max_faces,
-                 "Refuse models with more triangles than this")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1'000'000'000}))
-      ->capture_default_str();
-  cmd.add_option("--weld-tolerance", options.repair.weld_tolerance,
-                 "Weld vertices closer than this fraction of the bounding-box diagonal")
-      ->check(CLI::Range(0.0, 0.01))
-      ->capture_default_str();
-}
-
-nlohmann::json model_params(const ModelOptions& o) {
-  return {{"resolution", o.working.resolution},
-          {"no-remesh", !o.working.remesh},
-          {"components", o.repair.keep_all_components ? "all" : "largest"},
-          {"max-faces", o.read.max_faces},
-          {"weld-tolerance", o.repair.weld_tolerance}};
-}
-
-namespace {
-
-std::string json_scalar_text(const nlohmann::json& v) {
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-  if (v.is_number()) return v.dump();
-  throw std::invalid_argument("expected a number, a string or true/false, got " + v.dump());
-}
-
-}  // namespace
-
-void apply_params_file(CLI::App& cmd, const std::filesystem::path& file,
-                       const std::vector<std::string>& refused) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, "cannot open the parameters file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(file, std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object())
-    throw InputError(file, "a parameters file is one JSON object of option names and values");
-  for (const auto& [raw_key, value] : j.items()) {
-    std::string key = raw_key;
-    std::replace(key.begin(), key.end(), '_', '-');
-    const bool is_refused = std::find(refused.begin(), refused.end(), key) != refused.end();
-    CLI::Option* opt = nullptr;
-    if (!is_refused && key != "help" && !key.empty()) {
-      opt = cmd.get_option_no_throw("--" + key);
-      if (opt == nullptr && key.size() == 1) opt = cmd.get_option_no_throw("-" + key);
-    }
-    if (opt == nullptr || opt->get_positional()) {
-      throw InputError(file, "unknown key '" + raw_key + "'" +
-                                 (is_refused ? " (give it on the command line)"
-                                             : " (keys are the long option names of `wiresculpt " +
-                                                   cmd.get_name() + " --help`)"));
-    }
-    if (opt->count() > 0) continue;  // the command line wins
-    try {
-      std::vector<std::string> values;
-      if (value.is_array()) {
-        for (const auto& v : value) values.push_back(json_scalar_text(v));
-      } else {
-        values.push_back(json_scalar_text(value));
-      }
-      if (opt->get_expected_min() == 0) {  // a flag: true or false
-        if (values.size() != 1 || (values[0] != "true" && values[0] != "false"))
-          throw std::invalid_argument("expected true or false");
-        values[0] = opt->get_flag_value(key, values[0]);
-      }
-      if (values.empty()) continue;
-      opt->add_result(values);
-      opt->run_callback();
-    } catch (const std::exception& e) {
-      throw InputError(file, "key '" + raw_key + "': " + e.what());
-    }
-  }
+void add_model_options(CLI::App& cmd, TableOptions& options, bool time_factor) {
+  options.add(cmd, generate_param_infos(), [time_factor](const ParamInfo& i) {
+    return i.group == "model" && (time_factor || i.key != "time-factor");
+  });
 }
 
 ProgressDisplay::ProgressDisplay(const CommonOptions& options)

@@ -23,17 +23,7 @@ std::atomic<bool>& cancel_flag();
 // within a second of a cancel request, unless output files are being written.
 void install_signal_handlers();
 
-// How many output-writing phases are under way (see WritingFiles).
-std::atomic<int>& writing_files();
-
-// Marks the phase in which a command writes its output files: a cancel waits for it to end, so
-// every file is either complete or absent.
-struct WritingFiles {
-  WritingFiles() { ++writing_files(); }
-  ~WritingFiles() { --writing_files(); }
-  WritingFiles(const WritingFiles&) = delete;
-  WritingFiles& operator=(const WritingFiles&) = delete;
-};
+using ws::WritingFiles;  // core/files.h: a cancel waits while output files are written
 
 enum class ProgressMode { kAuto, kBar, kJson, kNone };
 
@@ -46,20 +36,10 @@ struct CommonOptions {
 void add_common_options(CLI::App& cmd, CommonOptions& options);
 
 // Registers the model options (--resolution, --no-remesh, --components, --max-faces,
-// --weld-tolerance) on a command.
-void add_model_options(CLI::App& cmd, ModelOptions& options);
-
-// The model options as used, keyed like their command-line names without dashes.
-nlohmann::json model_params(const ModelOptions& options);
-
-// Applies a --params JSON file to a parsed command: each key names one of the command's options
-// (its long name without dashes; '_' may stand for '-'; single letters are the short options -K,
-// -M), and its value (number, string, boolean, or an array for repeatable options) is used where
-// that option was not given on the command line, through the same checks. Keys in `refused` are
-// not allowed (the model, the output, the params file itself). Throws InputError naming the file
-// for unreadable JSON, an unknown key or a bad value.
-void apply_params_file(CLI::App& cmd, const std::filesystem::path& file,
-                       const std::vector<std::string>& refused);
+// --weld-tolerance and, with `time_factor`, --time-factor) from the parameter table, and reads
+// them back after parsing.
+class TableOptions;
+void add_model_options(CLI::App& cmd, TableOptions& options, bool time_factor);
 
 // The progress display on stderr: a bar with elapsed time and an estimate of the time left on a
 // terminal, one JSON object per line with --progress json, nothing with --progress none.

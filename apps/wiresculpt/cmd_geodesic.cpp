@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cli_common.h"
+#include "cli_params.h"
 #include "commands.h"
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/core/parallel.h"
@@ -24,10 +25,9 @@ struct GeodesicArgs {
   bool each = false;
   std::filesystem::path csv;
   std::filesystem::path ply;
-  double time_factor = 1.0;
   int threads = 0;
   std::string solver = "auto";
-  ModelOptions model_options;
+  TableOptions model_options;  // and the time factor
   CommonOptions common;
 };
 
@@ -119,7 +119,8 @@ int run(const GeodesicArgs& args) {
   if (!args.ply.empty()) check_output_path(args.ply, args.model);
   ProgressDisplay display(args.common);
   const Progress& progress = display.progress();
-  const Model model = load_model(args.model, args.model_options, progress);
+  const GenerateParams params = generate_params_from(args.model_options, {});
+  const Model model = load_model(args.model, params.model, progress);
 
   std::vector<SurfacePoint> points;
   points.reserve(args.sources.size());
@@ -127,7 +128,7 @@ int run(const GeodesicArgs& args) {
 
   progress.report("factor", 0.0);
   HeatOptions heat;
-  heat.time_factor = args.time_factor;
+  heat.time_factor = params.time_factor;
   heat.backend = choose_backend(args);
   const HeatGeodesics solver(model.working.mesh, heat);
   progress.report("factor", 1.0);
@@ -189,11 +190,6 @@ Command register_geodesic(CLI::App& app) {
                 "One distance column per source (d<V>) instead of the distance to the nearest");
   cmd->add_option("-o,--output", args->csv, "CSV file to write (default: print to stdout)");
   cmd->add_option("--ply", args->ply, "Also write the model coloured by distance as a PLY file");
-  cmd->add_option("-m,--time-factor", args->time_factor,
-                  "Heat method time step t = m * h^2 (h: mean edge length); a larger m smooths "
-                  "the distance on noisy or badly shaped meshes")
-      ->check(CLI::Range(0.01, 1000.0))
-      ->capture_default_str();
   cmd->add_option("-j,--threads", args->threads,
                   "Threads for --each and for writing the CSV (0: all cores)")
       ->check(CLI::Range(0, 256))
@@ -203,7 +199,7 @@ Command register_geodesic(CLI::App& app) {
                   "default, CHOLMOD), cholmod, eigen")
       ->check(CLI::IsMember({"auto", "cholmod", "eigen"}))
       ->capture_default_str();
-  add_model_options(*cmd, args->model_options);
+  add_model_options(*cmd, args->model_options, true);
   add_common_options(*cmd, args->common);
   return [args] { return run(*args); };
 }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
+#include "cli_params.h"
 #include "commands.h"
 
 namespace ws::cli {
@@ -14,7 +15,7 @@ namespace {
 struct InfoArgs {
   std::filesystem::path model;
   bool json = false;
-  ModelOptions model_options;
+  TableOptions model_options;
   CommonOptions common;
 };
 
@@ -97,11 +98,12 @@ Command register_info(CLI::App& app) {
       "info", "Describe a model: counts as read and after repair, topology, size, working mesh");
   cmd->add_option("MODEL", args->model, "Model file (.obj .ply .stl .off .gltf .glb)")->required();
   cmd->add_flag("--json", args->json, "Print the description as JSON");
-  add_model_options(*cmd, args->model_options);
+  add_model_options(*cmd, args->model_options, false);
   add_common_options(*cmd, args->common);
   return [args] {
     ProgressDisplay display(args->common);
-    const Model model = load_model(args->model, args->model_options, display.progress());
+    const ModelOptions options = generate_params_from(args->model_options, {}).model;
+    const Model model = load_model(args->model, options, display.progress());
     display.finish();
     const nlohmann::json j = describe(model);
     if (args->json) {

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "cli_common.h"
+#include "cli_params.h"
 #include "commands.h"
 #include "wiresculpt/core/error.h"
 
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "wiresculpt: error: %s\n", e.what());
     return 2;
   } catch (const ws::OptionError& e) {
-    std::fprintf(stderr, "wiresculpt: error: %s\n", e.what());
+    std::fprintf(stderr, "wiresculpt: error: %s\n", ws::cli::with_flag(e).c_str());
     return 2;
   } catch (const ws::OutputError& e) {
     std::fprintf(stderr, "wiresculpt: error: cannot write %s\n", e.what());

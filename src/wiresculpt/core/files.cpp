@@ -13,6 +13,11 @@
 
 namespace ws {
 
+std::atomic<int>& writes_in_progress() {
+  static std::atomic<int> n{0};
+  return n;
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
   static std::atomic<unsigned> counter{0};
   const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();

@@ -28,6 +28,9 @@ void FitOptions::validate() const {
           "tolerance_factor must be > 0");
   require(parameter_corrections >= 0, "parameter_corrections must be >= 0");
   require(max_refinements >= 0, "max_refinements must be >= 0");
+  require(std::isfinite(pin_tolerance_factor) && pin_tolerance_factor > 0.0,
+          "pin_tolerance_factor must be > 0");
+  require(std::isfinite(pin_weight) && pin_weight >= 1.0, "pin_weight must be >= 1");
 }
 
 namespace {
@@ -36,6 +39,7 @@ namespace {
 struct Path {
   Eigen::MatrixX3d x;
   std::vector<double> s;
+  std::vector<int> of_input;  // per input point, its cleaned vertex (the one it repeats)
   int size() const { return static_cast<int>(x.rows()); }
   double length() const { return s.back(); }
   Vec3 point(int j) const { return x.row(((j % size()) + size()) % size()).transpose(); }
@@ -69,6 +73,11 @@ Path clean_path(const Eigen::MatrixX3d& in) {
                 "least 4");
   }
   Path p;
+  p.of_input.assign(static_cast<std::size_t>(in.rows()), 0);
+  for (std::size_t k = 0, j = 0; j < static_cast<std::size_t>(in.rows()); ++j) {
+    while (k + 1 < keep.size() && static_cast<int>(j) >= keep[k + 1]) ++k;
+    p.of_input[j] = static_cast<int>(k);
+  }
   p.x.resize(static_cast<int>(keep.size()), 3);
   for (int j = 0; j < p.x.rows(); ++j) p.x.row(j) = in.row(keep[j]);
   p.s.assign(keep.size() + 1, 0.0);
@@ -132,6 +141,7 @@ struct Data {
   Eigen::MatrixX3d x;
   std::vector<double> s;  // arc length of each data point; s.back() = L closes the loop
   std::vector<int> of_vertex;
+  std::vector<double> weight;  // per data point: 1, or the pin weight at a pinned vertex
   int size() const { return static_cast<int>(x.rows()); }
   Vec3 point(int d) const { return x.row(((d % size()) + size()) % size()).transpose(); }
 };
@@ -152,6 +162,7 @@ Data densify(const Path& p, double lbar) {
     }
   }
   out.s.push_back(p.length());
+  out.weight.assign(pts.size(), 1.0);
   out.x.resize(static_cast<int>(pts.size()), 3);
   for (size_t d = 0; d < pts.size(); ++d) out.x.row(static_cast<int>(d)) = pts[d].transpose();
   return out;
@@ -188,7 +199,7 @@ struct Solver {
     Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(n, 3);
     for (int d = 0; d < nd; ++d) {
       const double ds = 0.5 * (data.s[d + 1] - (d > 0 ? data.s[d - 1] : data.s[nd - 1] - L));
-      const double w = ds / L;
+      const double w = data.weight[d] * ds / L;
       double r = std::fmod(t[d], static_cast<double>(n));
       if (r < 0.0) r += n;
       const int i = std::min(static_cast<int>(std::floor(r)), n - 1);
@@ -335,8 +346,18 @@ FitResult fit_closed_bspline(const Eigen::MatrixX3d& closed_path, const FitOptio
   const double L = p.length();
   const double lbar = options.mean_edge_length > 0.0 ? options.mean_edge_length : L / m;
   const double tol = options.tolerance_factor * lbar;
-  const Data data = densify(p, lbar);
+  Data data = densify(p, lbar);
   const int nd = data.size();
+  // Pinned vertices: their own tolerance and a heavier data weight.
+  const double pin_tol = options.pin_tolerance_factor * lbar;
+  std::vector<double> vertex_tol(m, tol);
+  for (int pin : options.pins) {
+    if (pin < 0 || pin >= closed_path.rows())
+      throw OptionError("fit_closed_bspline: pin " + std::to_string(pin) + " is not a path index");
+    const int j = p.of_input[pin];
+    vertex_tol[j] = std::min(vertex_tol[j], pin_tol);
+    data.weight[data.of_vertex[j]] = options.pin_weight;
+  }
   const Solver solver{data, lbar, options.smoothness};
 
   std::vector<double> knots = initial_knots(p, lbar, options);
@@ -365,7 +386,13 @@ FitResult fit_closed_bspline(const Eigen::MatrixX3d& closed_path, const FitOptio
     // Shift parameters to start at t[0] in [0, n) so the deviation search sees them in order.
     t.array() -= n * std::floor(t[0] / n);
     const Deviation dev = measure(spline, p, data, t);
-    const double error = std::max(dev.max_vertex, dev.max_curve);
+    // The error in units of each vertex's own tolerance (pins have a tighter one).
+    double pin_dev = 0.0, excess = dev.max_curve / tol;
+    for (int j = 0; j < m; ++j) {
+      excess = std::max(excess, dev.vertex[j] / vertex_tol[j]);
+      if (vertex_tol[j] < tol) pin_dev = std::max(pin_dev, dev.vertex[j]);
+    }
+    const double error = excess * tol;
     if (error < best_error) {
       best_error = error;
       best.spline = spline;
@@ -373,6 +400,7 @@ FitResult fit_closed_bspline(const Eigen::MatrixX3d& closed_path, const FitOptio
       best.mean_deviation = dev.mean_vertex;
       best.max_curve_to_path = dev.max_curve;
       best.within_tolerance = error <= tol;
+      best.max_pin_deviation = pin_dev;
       best.refinements = round;
       best.path_parameters.resize(m);
       for (int j = 0; j < m; ++j) best.path_parameters[j] = t[data.of_vertex[j]];
@@ -388,8 +416,9 @@ FitResult fit_closed_bspline(const Eigen::MatrixX3d& closed_path, const FitOptio
       double r = std::fmod(t[data.of_vertex[j]], static_cast<double>(n));
       if (r < 0.0) r += n;
       const int i = std::min(static_cast<int>(r), n - 1);
-      if (dev.vertex[j] > span_vertex_max[i]) {
-        span_vertex_max[i] = dev.vertex[j];
+      const double scaled = dev.vertex[j] * tol / vertex_tol[j];  // pins count relative to theirs
+      if (scaled > span_vertex_max[i]) {
+        span_vertex_max[i] = scaled;
         span_worst[i] = j;
       }
     }

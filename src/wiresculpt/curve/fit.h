@@ -60,6 +60,13 @@ struct FitOptions {
   double tolerance_factor = 1.0;            // the curve stays within factor·l̄ of the path
   int parameter_corrections = 2;            // closest-point reparameterisations per fit, >= 0
   int max_refinements = 10;                 // rounds of knot insertion, >= 0
+  // Pins: indices into the path (as given, before cleaning) of points the curve must pass
+  // closer to, within pin_tolerance_factor·l̄ (a point the user dragged the wire through). Their
+  // data points weigh pin_weight times more in the least squares, and a span whose pinned vertex
+  // is out of that tolerance is refined like any span out of tolerance.
+  std::vector<int> pins;
+  double pin_tolerance_factor = 0.25;
+  double pin_weight = 50.0;
 
   // Throws OptionError naming the first option out of range.
   void validate() const;
@@ -71,7 +78,9 @@ struct FitResult {
   double max_deviation = 0.0;      // max over path vertices of the distance to the curve
   double mean_deviation = 0.0;     // mean of the same distances
   double max_curve_to_path = 0.0;  // max over dense curve samples of the distance to the path
-  bool within_tolerance = false;   // max(max_deviation, max_curve_to_path) <= tolerance
+  bool within_tolerance = false;   // max(max_deviation, max_curve_to_path) <= tolerance, and
+                                   // every pin within its own tolerance
+  double max_pin_deviation = 0.0;  // the largest distance from a pinned point to the curve
   int iterations = 0;              // least-squares solves done
   int refinements = 0;             // rounds of knot insertion done
   double mean_edge_length = 0.0;   // l̄ as used

@@ -96,7 +96,9 @@ ScaledWire scale_to_size(const ClosedBSpline& model_units, const SizeSpec& spec)
   model_units.validate();
   const CurveBox box = curve_bounding_box(model_units);
   double extent = 0.0;
-  if (spec.kind == SizeSpec::Kind::kLongestSide) {
+  if (spec.kind == SizeSpec::Kind::kScale) {
+    extent = 1.0;  // scale = spec.mm
+  } else if (spec.kind == SizeSpec::Kind::kLongestSide) {
     extent = box.extent().maxCoeff();
   } else {
     const Eigen::Vector2d r = curve_range_along(model_units, spec.up);

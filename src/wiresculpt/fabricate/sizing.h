@@ -57,9 +57,10 @@ struct SizeSpec {
   enum class Kind {
     kLongestSide,  // the largest extent of the curve's axis-aligned bounding box
     kHeight,       // the extent of the curve along `up`
+    kScale,        // no size: `mm` is the scale itself, mm per unit of the curve (1: already mm)
   };
   Kind kind = Kind::kLongestSide;
-  double mm = 0.0;          // the size wanted, in mm, > 0
+  double mm = 0.0;          // the size wanted, in mm (kScale: mm per curve unit), > 0
   Vec3 up = Vec3::UnitY();  // the height direction (normalised here), used by kHeight only
 
   // Throws OptionError naming the option when mm is not positive and finite, or up is zero or not

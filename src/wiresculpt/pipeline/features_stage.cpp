@@ -7,10 +7,10 @@
 namespace ws {
 
 void FeatureStageOptions::validate() const {
-  if (views.empty()) throw OptionError("at least one --view is needed");
+  if (views.empty()) throw OptionError("view", "view: at least one view is needed");
   ws::validate(features);
   ws::validate(landmarks);
-  warp.validate();
+  attraction.validate();
 }
 
 FeatureStage compute_feature_stage(const Model& model, const HeatGeodesics& heat,
@@ -47,8 +47,8 @@ FeatureStage compute_feature_stage(const Model& model, const HeatGeodesics& heat
   } else {
     out.distance_to_features = heat.distance_to_polylines(polylines);
   }
-  out.attraction =
-      attraction_weights(out.distance_to_features, options.warp, model.working.mean_edge_length);
+  out.attraction = attraction_weights(out.distance_to_features, options.attraction,
+                                      model.working.mean_edge_length);
   progress.report("feature distance", 1.0);
   return out;
 }

@@ -21,8 +21,8 @@ struct FeatureStageOptions {
   CurvatureOptions curvature;
   FeatureOptions features;
   LandmarkOptions landmarks;
-  LandmarkEdits edits;  // removals (indices into the detected sites) first, then additions
-  WarpOptions warp;     // only a and b are used here
+  LandmarkEdits edits;           // removals (indices into the detected sites) first, then additions
+  AttractionOptions attraction;  // a, b
 
   void validate() const;  // throws OptionError naming the option
 };

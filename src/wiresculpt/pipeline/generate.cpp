@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <unordered_map>
 
 #include "wiresculpt/core/error.h"
@@ -20,7 +21,7 @@ const char* search_method_name(SearchMethod m) {
 SearchMethod parse_search_method(const std::string& s) {
   if (s == "dtsp") return SearchMethod::kDtsp;
   if (s == "tour") return SearchMethod::kTour;
-  throw OptionError("--method must be dtsp or tour, got '" + s + "'");
+  throw OptionError("method", "method must be dtsp or tour, got '" + s + "'");
 }
 
 void GenerateOptions::validate() const {
@@ -29,8 +30,8 @@ void GenerateOptions::validate() const {
   rank.validate();
   fit.validate();
   if (candidates < 0)
-    throw OptionError("--candidates must be >= 0 (0: as many as -M), got " +
-                      std::to_string(candidates));
+    throw OptionError("candidates", "candidates must be >= 0 (0: as many as M), got " +
+                                        std::to_string(candidates));
   if (!(duplicate_threshold > 0.0 && duplicate_threshold <= 1.0))
     throw OptionError("the duplicate threshold must be in (0, 1], got " +
                       std::to_string(duplicate_threshold));
@@ -130,10 +131,131 @@ double wire_redundancy(const Eigen::MatrixX3d& samples, double step, double radi
   return static_cast<double>(redundant) / static_cast<double>(m);
 }
 
+SearchStage run_search_stage(const Model& model, const HeatGeodesics& heat,
+                             const SurfaceGraph& graph, const FeatureStage& fs,
+                             const GenerateOptions& options, const std::vector<Landmark>& sites,
+                             const std::vector<std::vector<int>>& fixed_runs,
+                             const Progress& progress) {
+  SearchStage out;
+  out.sites = sites;
+  out.num_fixed_runs = static_cast<int>(fixed_runs.size());
+  SearchInput in;
+  in.mesh = &model.working.mesh;
+  in.graph = &graph;
+  in.heat = &heat;
+  for (const Landmark& l : sites) in.sites.push_back(l.vertex);
+  in.fixed_runs = fixed_runs;
+  in.attraction = fs.attraction;
+  in.across = fs.views.front().right;
+  in.mean_edge_length = model.working.mean_edge_length;
+  SearchResult r =
+      search_wires(in, options.search, options.method == SearchMethod::kTour, progress);
+  out.wires = std::move(r.wires);
+  out.edges = std::move(r.edges);
+  return out;
+}
+
+std::vector<WireEnergy> rank_wires(const std::vector<WirePath>& wires,
+                                   const Eigen::VectorXd& feature_field,
+                                   const Eigen::VectorXd& mass, double lbar,
+                                   const RankOptions& options) {
+  std::vector<WireEnergy> e(wires.size());
+  for (std::size_t i = 0; i < wires.size(); ++i)
+    e[i] = wire_energy(wires[i].distance, wires[i].piece_distances, feature_field, mass, lbar,
+                       options);
+  return e;
+}
+
+std::vector<WireFit> fit_wires(const std::vector<WirePath>& wires, const TriMesh& mesh,
+                               const FitOptions& options, double lbar, int threads,
+                               const Progress& progress) {
+  FitOptions fit = options;
+  fit.mean_edge_length = lbar;
+  std::vector<WireFit> out(wires.size());
+  progress.report("spline", 0.0);
+  parallel_for(static_cast<int>(wires.size()), threads, [&](int i) {
+    const std::vector<int>& v = wires[i].vertices;
+    const int n = static_cast<int>(v.size()) - (v.size() > 1 && v.front() == v.back() ? 1 : 0);
+    WireFit& f = out[i];
+    f.path_points.resize(n, 3);
+    for (int k = 0; k < n; ++k) f.path_points.row(k) = mesh.V.row(v[k]);
+    f.fit = fit_closed_bspline(f.path_points, fit);
+    f.samples = f.fit.spline.sample_by_arc_length(0.5 * lbar);
+  });
+  progress.report("spline", 1.0);
+  progress.check_cancel();
+  return out;
+}
+
+CandidateMetrics measure_wire(const WirePath& path, const WireFit& f, const FeatureStage& fs,
+                              const TriMesh& mesh, double lbar) {
+  CandidateMetrics m;
+  const ClosedBSpline& s = f.fit.spline;
+  m.wire_length = s.length();
+  m.path_length = path.length;
+  std::vector<int> on_wire = path.vertices;
+  std::sort(on_wire.begin(), on_wire.end());
+  for (const Landmark& l : fs.landmarks.sites)
+    m.sites_visited += std::binary_search(on_wire.begin(), on_wire.end(), l.vertex);
+  m.sites_total = static_cast<int>(fs.landmarks.sites.size());
+  const double kmax = s.max_curvature().curvature;
+  m.min_bend_radius = kmax > 0.0 ? 1.0 / kmax / lbar : std::numeric_limits<double>::infinity();
+  const double radius = 2.0 * lbar;
+  const double step =
+      m.wire_length / static_cast<double>(std::max<Eigen::Index>(1, f.samples.rows()));
+  m.feature_coverage = feature_coverage(mesh, fs.lines, f.samples, radius);
+  m.redundancy = wire_redundancy(f.samples, step, radius, 10.0 * lbar);
+  m.spline_max_deviation = std::max(f.fit.max_deviation, f.fit.max_curve_to_path) / lbar;
+  m.spline_within_tolerance = f.fit.within_tolerance;
+  return m;
+}
+
+std::vector<Candidate> select_candidates(const std::vector<WirePath>& wires,
+                                         const std::vector<WireEnergy>& energies,
+                                         const std::vector<WireFit>& fits, const FeatureStage& fs,
+                                         const TriMesh& mesh, double lbar,
+                                         const GenerateOptions& options) {
+  // Rank order: smallest E first, ties by length.
+  std::vector<int> order(wires.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    if (energies[a].E != energies[b].E) return energies[a].E < energies[b].E;
+    return wires[a].length < wires[b].length;
+  });
+  // Near-duplicates collapse (best E kept) and the list is cut to N.
+  const int wanted = options.candidates > 0 ? options.candidates : options.search.beam_width;
+  const double radius = 2.0 * lbar;
+  std::vector<int> kept;
+  std::vector<PointGrid> grids;
+  for (std::size_t r = 0; r < order.size() && static_cast<int>(kept.size()) < wanted; ++r) {
+    const int i = order[r];
+    PointGrid gi(fits[i].samples, radius);
+    bool duplicate = false;
+    for (std::size_t k = 0; k < kept.size() && !duplicate; ++k) {
+      const double share = std::min(share_near(fits[i].samples, grids[k], radius),
+                                    share_near(fits[kept[k]].samples, gi, radius));
+      duplicate = share > options.duplicate_threshold;
+    }
+    if (duplicate) continue;
+    kept.push_back(i);
+    grids.push_back(std::move(gi));
+  }
+  std::vector<Candidate> out;
+  for (int i : kept) {
+    Candidate c;
+    c.path = wires[i];
+    c.energy = energies[i];
+    c.fit = fits[i].fit;
+    c.path_points = fits[i].path_points;
+    c.samples = fits[i].samples;
+    c.metrics = measure_wire(c.path, fits[i], fs, mesh, lbar);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 GenerateResult generate_candidates(const Model& model, const HeatGeodesics& heat,
-                                   const GenerateOptions& options_in, const Progress& progress) {
-  GenerateOptions options = options_in;
-  options.features.warp = options.search.warp;
+                                   const GenerateOptions& options, const Progress& progress) {
   options.validate();
   const TriMesh& mesh = model.working.mesh;
   const double lbar = model.working.mean_edge_length;
@@ -148,103 +270,27 @@ GenerateResult generate_candidates(const Model& model, const HeatGeodesics& heat
   timed("features",
         [&] { result.features = compute_feature_stage(model, heat, options.features, progress); });
   const FeatureStage& fs = result.features;
-  if (fs.landmarks.sites.empty()) throw InputError(model.file, "no landmark sites were found");
+  if (fs.landmarks.sites.empty())
+    throw InputError(model.file.string(), "no landmark sites were found");
 
-  std::vector<WirePath> wires;
+  SearchStage search;
   timed(options.method == SearchMethod::kTour ? "tour" : "search", [&] {
     const SurfaceGraph graph(mesh);
-    SearchInput in;
-    in.mesh = &mesh;
-    in.graph = &graph;
-    in.heat = &heat;
-    for (const Landmark& l : fs.landmarks.sites) in.sites.push_back(l.vertex);
-    in.attraction = fs.attraction;
-    in.across = fs.views.front().right;
-    in.mean_edge_length = lbar;
-    if (options.method == SearchMethod::kTour)
-      wires.push_back(tour_search(in, options.search, progress));
-    else
-      wires = multi_path_search(in, options.search, progress);
+    search = run_search_stage(model, heat, graph, fs, options, fs.landmarks.sites, {}, progress);
   });
-  result.complete_wires = static_cast<int>(wires.size());
+  result.complete_wires = static_cast<int>(search.wires.size());
 
-  // Ranking.
-  std::vector<Candidate> all(wires.size());
+  std::vector<WireEnergy> energies;
   timed("rank", [&] {
     progress.report("rank", 0.0);
-    const Eigen::VectorXd mass = lumped_mass_diagonal(mesh);
-    const Eigen::VectorXd ff =
-        gaussian_field(fs.distance_to_features, options.rank.sigma_factor * lbar);
-    for (std::size_t i = 0; i < wires.size(); ++i) {
-      all[i].energy =
-          wire_energy(wires[i].distance, wires[i].piece_field_sum, ff, mass, lbar, options.rank);
-      all[i].path = std::move(wires[i]);
-    }
-    std::stable_sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) {
-      if (a.energy.E != b.energy.E) return a.energy.E < b.energy.E;
-      return a.path.length < b.path.length;
-    });
+    const Eigen::VectorXd ff = feature_field(fs.distance_to_features, lbar, options.rank);
+    energies = rank_wires(search.wires, ff, lumped_mass_diagonal(mesh), lbar, options.rank);
     progress.report("rank", 1.0);
   });
-
-  // Splines, then near-duplicates collapse (best E kept) and the list is cut to N.
   timed("spline", [&] {
-    FitOptions fit = options.fit;
-    fit.mean_edge_length = lbar;
-    std::vector<Eigen::MatrixX3d> samples(all.size());
-    progress.report("spline", 0.0);
-    parallel_for(static_cast<int>(all.size()), options.search.threads, [&](int i) {
-      Candidate& c = all[i];
-      const std::vector<int>& v = c.path.vertices;
-      const int n = static_cast<int>(v.size()) - (v.size() > 1 && v.front() == v.back() ? 1 : 0);
-      c.path_points.resize(n, 3);
-      for (int k = 0; k < n; ++k) c.path_points.row(k) = mesh.V.row(v[k]);
-      c.fit = fit_closed_bspline(c.path_points, fit);
-      samples[i] = c.fit.spline.sample_by_arc_length(0.5 * lbar);
-    });
-    progress.check_cancel();
-
-    const int wanted = options.candidates > 0 ? options.candidates : options.search.beam_width;
-    const double radius = 2.0 * lbar;
-    std::vector<int> kept;
-    std::vector<PointGrid> grids;
-    grids.reserve(all.size());
-    for (std::size_t i = 0; i < all.size() && static_cast<int>(kept.size()) < wanted; ++i) {
-      PointGrid gi(samples[i], radius);
-      bool duplicate = false;
-      for (std::size_t k = 0; k < kept.size() && !duplicate; ++k) {
-        const double s = std::min(share_near(samples[i], grids[k], radius),
-                                  share_near(samples[kept[k]], gi, radius));
-        duplicate = s > options.duplicate_threshold;
-      }
-      if (duplicate) continue;
-      kept.push_back(static_cast<int>(i));
-      grids.push_back(std::move(gi));
-    }
-
-    for (int i : kept) {
-      Candidate c = std::move(all[i]);
-      CandidateMetrics& m = c.metrics;
-      const ClosedBSpline& s = c.fit.spline;
-      m.wire_length = s.length();
-      m.path_length = c.path.length;
-      std::vector<int> order = c.path.site_order;
-      std::sort(order.begin(), order.end());
-      m.sites_visited = static_cast<int>(std::unique(order.begin(), order.end()) - order.begin());
-      m.sites_total = static_cast<int>(fs.landmarks.sites.size());
-      const double kmax = s.max_curvature().curvature;
-      m.min_bend_radius = kmax > 0.0 ? 1.0 / kmax / lbar : std::numeric_limits<double>::infinity();
-      const Eigen::MatrixX3d& smp = samples[i];
-      const double step =
-          m.wire_length / static_cast<double>(std::max<Eigen::Index>(1, smp.rows()));
-      m.feature_coverage = feature_coverage(mesh, fs.lines, smp, radius);
-      m.redundancy = wire_redundancy(smp, step, radius, 10.0 * lbar);
-      m.spline_max_deviation = std::max(c.fit.max_deviation, c.fit.max_curve_to_path) / lbar;
-      m.spline_within_tolerance = c.fit.within_tolerance;
-      c.samples = std::move(samples[i]);
-      result.candidates.push_back(std::move(c));
-    }
-    progress.report("spline", 1.0);
+    const std::vector<WireFit> fits =
+        fit_wires(search.wires, mesh, options.fit, lbar, options.search.threads, progress);
+    result.candidates = select_candidates(search.wires, energies, fits, fs, mesh, lbar, options);
   });
   return result;
 }

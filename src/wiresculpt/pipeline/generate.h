@@ -14,6 +14,7 @@
 
 #include "wiresculpt/curve/fit.h"
 #include "wiresculpt/geometry/heat_geodesics.h"
+#include "wiresculpt/mesh/surface_graph.h"
 #include "wiresculpt/pipeline/features_stage.h"
 #include "wiresculpt/pipeline/model.h"
 #include "wiresculpt/rank/energy.h"
@@ -31,11 +32,10 @@ const char* search_method_name(SearchMethod m);
 SearchMethod parse_search_method(const std::string& s);
 
 struct GenerateOptions {
-  FeatureStageOptions
-      features;          // views, feature lines, landmarks; its warp is replaced by search.warp
-  SearchOptions search;  // K, M, a, b, a*, b*, site edges, threads
-  RankOptions rank;      // σ, λ
-  FitOptions fit;        // the spline; mean_edge_length is set from the working mesh
+  FeatureStageOptions features;  // views, feature lines, landmarks, attraction (a, b)
+  SearchOptions search;          // K, M, repulsion (a*, b*), site edges, threads
+  RankOptions rank;              // σ, λ
+  FitOptions fit;                // the spline; mean_edge_length is set from the working mesh
   SearchMethod method = SearchMethod::kDtsp;
   int candidates = 0;  // how many to keep, >= 0; 0: as many as the beam width M
   // Two complete wires closer than this (the symmetric share of each one's length lying within
@@ -79,6 +79,54 @@ struct GenerateResult {
   int complete_wires = 0;             // found by the search before collapsing duplicates
   std::vector<StageTiming> timings;   // wall time of each stage, in order
 };
+
+// The stages of a generation, each a function of its inputs only (generate_candidates runs them in
+// order; the live session, pipeline/session.h, caches each and re-runs only the stale ones).
+
+// The search over the feature stage's landmark sites (or over `sites` when given: the free sites
+// of a session with locked pieces) and `fixed_runs` (locked pieces, kept as they are). Progress
+// stage "search" or "tour".
+struct SearchStage {
+  std::vector<WirePath> wires;
+  std::vector<Landmark> sites;  // the sites searched, in the order of site_order's indices
+  std::vector<SiteEdge> edges;  // their site edges, then one per fixed run
+  int num_fixed_runs = 0;
+};
+SearchStage run_search_stage(const Model& model, const HeatGeodesics& heat,
+                             const SurfaceGraph& graph, const FeatureStage& features,
+                             const GenerateOptions& options, const std::vector<Landmark>& sites,
+                             const std::vector<std::vector<int>>& fixed_runs,
+                             const Progress& progress = {});
+
+// The energy of each wire with the ranking's sigma and lambda.
+std::vector<WireEnergy> rank_wires(const std::vector<WirePath>& wires,
+                                   const Eigen::VectorXd& feature_field,
+                                   const Eigen::VectorXd& mass, double mean_edge_length,
+                                   const RankOptions& options);
+
+// The closed spline of each wire (in parallel), with the path's points and the spline's samples
+// every l̄ / 2. Progress stage "spline".
+struct WireFit {
+  FitResult fit;
+  Eigen::MatrixX3d path_points;  // the path's vertex positions (closing point not repeated)
+  Eigen::MatrixX3d samples;
+};
+std::vector<WireFit> fit_wires(const std::vector<WirePath>& wires, const TriMesh& mesh,
+                               const FitOptions& options, double mean_edge_length, int threads,
+                               const Progress& progress = {});
+
+// The candidates: wires in order of E (ties by length), near-duplicates collapsed (the better
+// kept), cut to `options.candidates` (0: M), each with its metrics.
+std::vector<Candidate> select_candidates(const std::vector<WirePath>& wires,
+                                         const std::vector<WireEnergy>& energies,
+                                         const std::vector<WireFit>& fits,
+                                         const FeatureStage& features, const TriMesh& mesh,
+                                         double mean_edge_length, const GenerateOptions& options);
+
+// The metrics of one wire (its path, site order and spline), as candidates carry them.
+CandidateMetrics measure_wire(const WirePath& path, const WireFit& fit,
+                              const FeatureStage& features, const TriMesh& mesh,
+                              double mean_edge_length);
 
 // Runs everything after loading. `heat` must be factored on model.working.mesh. Progress stages:
 // those of compute_feature_stage, then "search" (or "tour"), "rank", "spline". Deterministic for

@@ -11,6 +11,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "wiresculpt/geometry/fields.h"
 
 namespace ws {
 
@@ -27,17 +31,20 @@ struct WireEnergy {
   double Er = 0.0;
 };
 
-// g(x) per vertex; non-finite distances give 0.
-Eigen::VectorXd gaussian_field(const Eigen::VectorXd& distance, double sigma);
-
 // sqrt(f^T M f) with M the lumped mass (its diagonal given).
 double mass_norm(const Eigen::VectorXd& f, const Eigen::VectorXd& mass);
 
-// The energy of a wire from its distance field and its per-piece field sum (both per vertex),
-// the feature field F_f and the mass diagonal.
+// The energy of a wire from its distance field, the distance field of each of its pieces (all
+// per vertex), the feature field F_f (feature_field below, with the same options) and the mass
+// diagonal. sigma = options.sigma_factor * mean_edge_length is the one sigma of the ranking: the
+// search keeps distances, not fields, so it has none of its own.
 WireEnergy wire_energy(const Eigen::VectorXd& distance_to_wire,
-                       const Eigen::VectorXd& piece_field_sum, const Eigen::VectorXd& feature_field,
-                       const Eigen::VectorXd& mass, double mean_edge_length,
-                       const RankOptions& options);
+                       const std::vector<std::shared_ptr<const Eigen::VectorXf>>& piece_distances,
+                       const Eigen::VectorXd& feature_field, const Eigen::VectorXd& mass,
+                       double mean_edge_length, const RankOptions& options);
+
+// The feature field F_f of the ranking: gaussian_field of the distance to the feature lines.
+Eigen::VectorXd feature_field(const Eigen::VectorXd& distance_to_features, double mean_edge_length,
+                              const RankOptions& options);
 
 }  // namespace ws

@@ -8,23 +8,26 @@
 #include <string>
 
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/core/format.h"
 #include "wiresculpt/core/parallel.h"
 
 namespace ws {
 
 void SearchOptions::validate() const {
-  if (k_nearest < 1) throw OptionError("-K must be at least 1, got " + std::to_string(k_nearest));
-  if (beam_width < 1) throw OptionError("-M must be at least 1, got " + std::to_string(beam_width));
+  if (k_nearest < 1)
+    throw OptionError("K", "K must be at least 1, got " + std::to_string(k_nearest));
+  if (beam_width < 1)
+    throw OptionError("M", "M must be at least 1, got " + std::to_string(beam_width));
   if (!(site_edge_length >= 0.0) || !std::isfinite(site_edge_length))
-    throw OptionError("--site-edge must be >= 0 (mean edge lengths), got " +
-                      std::to_string(site_edge_length));
+    throw OptionError("site-edge", "site-edge must be >= 0 (mean edge lengths), got " +
+                                       format_shortest(site_edge_length));
   if (!(overlap_threshold > 0.0 && overlap_threshold <= 1.0))
     throw OptionError("the overlap threshold must be in (0, 1], got " +
                       std::to_string(overlap_threshold));
-  if (!(sigma_factor > 0.0)) throw OptionError("sigma factor must be > 0");
   if (tour_restarts < 0)
-    throw OptionError("--tour-restarts must be >= 0, got " + std::to_string(tour_restarts));
-  warp.validate();
+    throw OptionError("tour-restarts",
+                      "tour-restarts must be >= 0, got " + std::to_string(tour_restarts));
+  repulsion.validate();
 }
 
 namespace {
@@ -50,19 +53,16 @@ std::vector<int> short_path(const SurfaceGraph& g, int from, int to) {
   return trace_path(t, to);
 }
 
-Eigen::VectorXd gaussian(const Eigen::VectorXd& x, double sigma) {
-  return (-(x.array().square()) / (2.0 * sigma * sigma)).exp().matrix();
-}
-
 // A wire under construction.
 struct Partial {
   std::vector<int> vertices;
   std::vector<int> site_order;
   std::vector<int> piece_ends;
+  std::vector<int> piece_edge_begins;
   std::vector<char> visited;
   double length = 0.0, warped = 0.0;
   Eigen::VectorXd distance;
-  Eigen::VectorXd piece_field_sum;
+  std::vector<std::shared_ptr<const Eigen::VectorXf>> piece_distances;
   std::vector<int> sorted_vertices;  // for overlap tests
   int end() const { return vertices.back(); }
   double score() const { return length > 0.0 ? warped / length : 0.0; }
@@ -73,6 +73,7 @@ struct Expansion {
   int parent = -1;
   int site = -1;           // the site reached; -1 for the closing piece
   std::vector<int> piece;  // starts at the parent's end vertex
+  int edge_begin = 0;      // index in `piece` where the site edge begins (the route's end)
   double length = 0.0, warped = 0.0;
   double score = 0.0;  // of the parent with this piece
   double total_length = 0.0;
@@ -104,43 +105,44 @@ class Search {
   Search(const SearchInput& in, const SearchOptions& opt, const Progress& progress)
       : in_(in), opt_(opt), progress_(progress) {
     if (!in.mesh || !in.graph || !in.heat) throw Error("multi_path_search: incomplete input");
-    if (in.sites.empty()) throw InputError("model", "no landmark sites to visit");
+    if (in.sites.empty() && in.fixed_runs.empty())
+      throw InputError("model", "no landmark sites to visit");
     opt.validate();
-    sigma_ = opt.sigma_factor * in.mean_edge_length;
     edges_ = make_site_edges(*in.mesh, *in.graph, in.sites, in.across,
                              opt.site_edge_length * in.mean_edge_length);
+    for (const std::vector<int>& run : in.fixed_runs) {
+      if (run.empty()) throw Error("multi_path_search: an empty fixed run");
+      edges_.push_back(SiteEdge{run[run.size() / 2], run});
+    }
+    num_sites_ = static_cast<int>(edges_.size());
   }
 
   Partial start_at(int s) const {
     Partial p;
-    p.visited.assign(in_.sites.size(), 0);
+    p.visited.assign(num_sites_, 0);
     p.visited[s] = 1;
     p.site_order = {s};
     p.vertices = edges_[s].a_to_b;
     p.piece_ends = {static_cast<int>(p.vertices.size()) - 1};
+    p.piece_edge_begins = {0};
     const Warp warp{&in_.attraction, nullptr};
     p.length = path_length(*in_.graph, p.vertices);
     p.warped = warped_path_length(*in_.graph, warp, p.vertices);
     return p;
   }
 
-  // Heat distance to a piece, folded into the wire's distance and the per-piece field sum.
+  // Heat distance to a piece, kept per piece and folded into the wire's distance.
   void add_piece_fields(Partial& p, std::span<const int> piece) const {
     const std::vector<int> src = sorted_unique(std::vector<int>(piece.begin(), piece.end()));
     const Eigen::VectorXd d = in_.heat->distance(std::span<const int>(src));
-    if (p.distance.size() == 0) {
-      p.distance = d;
-      p.piece_field_sum = gaussian(d, sigma_);
-    } else {
-      p.distance = p.distance.cwiseMin(d);
-      p.piece_field_sum += gaussian(d, sigma_);
-    }
+    p.distance = p.distance.size() == 0 ? d : p.distance.cwiseMin(d);
+    p.piece_distances.push_back(std::make_shared<const Eigen::VectorXf>(d.cast<float>()));
   }
 
   // Expansions of p to its K nearest unvisited sites (or, with close = true, back to the start).
   std::vector<Expansion> expand(const Partial& p, int parent, bool close) const {
     const Eigen::VectorXd repulsion =
-        repulsion_weights(p.distance, opt_.warp, in_.mean_edge_length);
+        repulsion_weights(p.distance, opt_.repulsion, in_.mean_edge_length);
     const Warp warp{&in_.attraction, &repulsion};
     std::vector<int> target_of(in_.mesh->num_vertices(), -1);
     int wanted = 0;
@@ -148,7 +150,7 @@ class Search {
       target_of[p.vertices.front()] = 0;
       wanted = 1;
     } else {
-      for (std::size_t s = 0; s < in_.sites.size(); ++s) {
+      for (int s = 0; s < num_sites_; ++s) {
         if (p.visited[s]) continue;
         target_of[edges_[s].end_a()] = static_cast<int>(s);
         target_of[edges_[s].end_b()] = static_cast<int>(s);
@@ -165,6 +167,7 @@ class Search {
       e.parent = parent;
       e.site = close ? -1 : target_of[entry];
       e.piece = trace_path(tree, entry);
+      e.edge_begin = static_cast<int>(e.piece.size()) - 1;
       if (!close) {
         const SiteEdge& se = edges_[e.site];
         std::vector<int> across = se.a_to_b;
@@ -184,6 +187,7 @@ class Search {
 
   Partial apply(const Partial& parent, const Expansion& e) const {
     Partial p = parent;
+    p.piece_edge_begins.push_back(static_cast<int>(p.vertices.size()) - 1 + e.edge_begin);
     p.vertices.insert(p.vertices.end(), e.piece.begin() + 1, e.piece.end());
     p.piece_ends.push_back(static_cast<int>(p.vertices.size()) - 1);
     if (e.site >= 0) {
@@ -251,7 +255,7 @@ class Search {
   }
 
   std::vector<WirePath> run() {
-    const int n_sites = static_cast<int>(in_.sites.size());
+    const int n_sites = num_sites_;
     std::vector<Partial> beam(n_sites);
     parallel_for(n_sites, opt_.threads, [&](int s) {
       beam[s] = start_at(s);
@@ -312,18 +316,19 @@ class Search {
     w.vertices = std::move(p.vertices);
     w.site_order = std::move(p.site_order);
     w.piece_ends = std::move(p.piece_ends);
+    w.piece_edge_begins = std::move(p.piece_edge_begins);
     w.length = p.length;
     w.warped_length = p.warped;
     w.distance = std::move(p.distance);
-    w.piece_field_sum = std::move(p.piece_field_sum);
+    w.piece_distances = std::move(p.piece_distances);
     return w;
   }
 
   const SearchInput& in_;
   const SearchOptions& opt_;
   const Progress& progress_;
-  double sigma_ = 1.0;
-  std::vector<SiteEdge> edges_;
+  std::vector<SiteEdge> edges_;  // the sites', then the fixed runs'
+  int num_sites_ = 0;
 };
 
 // Tour length of a closed order on a symmetric distance matrix.
@@ -449,30 +454,49 @@ std::vector<SiteEdge> make_site_edges(const TriMesh& mesh, const SurfaceGraph& g
   return edges;
 }
 
+namespace {
+
+// Warped (attraction only) distances between the sites of a search, symmetrised.
+Eigen::MatrixXd site_distances(const SearchInput& input, const std::vector<SiteEdge>& edges,
+                               int threads) {
+  const int n = static_cast<int>(edges.size());
+  Eigen::MatrixXd d(n, n);
+  const Warp warp{&input.attraction, nullptr};
+  parallel_for(n, threads, [&](int i) {
+    const int s = edges[i].site;
+    const ShortestPathTree t = warped_dijkstra(*input.graph, std::span(&s, 1), warp);
+    for (int j = 0; j < n; ++j) d(i, j) = t.distance[edges[j].site];
+  });
+  const Eigen::MatrixXd sym = 0.5 * (d + d.transpose());
+  if (!sym.allFinite())
+    throw InputError("model", "the landmark sites cannot all be reached on the surface");
+  return sym;
+}
+
+}  // namespace
+
+SearchResult search_wires(const SearchInput& input, const SearchOptions& options, bool tour,
+                          const Progress& progress) {
+  Search search(input, options, progress);
+  SearchResult r;
+  if (tour) {
+    const Eigen::MatrixXd d = site_distances(input, search.edges(), options.threads);
+    r.wires.push_back(search.tour(best_tour(d, options.tour_restarts, options.seed)));
+  } else {
+    r.wires = search.run();
+  }
+  r.edges = search.edges();
+  return r;
+}
+
 std::vector<WirePath> multi_path_search(const SearchInput& input, const SearchOptions& options,
                                         const Progress& progress) {
-  Search search(input, options, progress);
-  return search.run();
+  return search_wires(input, options, false, progress).wires;
 }
 
 WirePath tour_search(const SearchInput& input, const SearchOptions& options,
                      const Progress& progress) {
-  Search search(input, options, progress);
-  const int n = static_cast<int>(input.sites.size());
-  // Warped (attraction only) distances between the sites.
-  Eigen::MatrixXd d(n, n);
-  const Warp warp{&input.attraction, nullptr};
-  parallel_for(n, options.threads, [&](int i) {
-    const int s = input.sites[i];
-    const ShortestPathTree t = warped_dijkstra(*input.graph, std::span(&s, 1), warp);
-    for (int j = 0; j < n; ++j) d(i, j) = t.distance[input.sites[j]];
-  });
-  const Eigen::MatrixXd sym = 0.5 * (d + d.transpose());
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      if (!std::isfinite(sym(i, j)))
-        throw InputError("model", "the landmark sites cannot all be reached on the surface");
-  return search.tour(best_tour(sym, options.tour_restarts, options.seed));
+  return search_wires(input, options, true, progress).wires.front();
 }
 
 }  // namespace ws

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -43,9 +44,6 @@ struct SearchOptions {
   // Two partial wires sharing more than this fraction of their vertices count as near-copies:
   // the beam takes distinct wires first and near-copies only to fill it up to M.
   double overlap_threshold = 0.8;
-  // sigma of the Gaussian fields accumulated per piece for the redundancy term, in mean edge
-  // lengths (METHOD.md §7: 4).
-  double sigma_factor = 4.0;
   int threads = 0;  // 0: all cores; results do not depend on it
   BeamScore beam_score = BeamScore::kWarpedLength;
   // The tour baseline: its 2-opt / Or-opt improvement starts from the nearest-neighbour order and
@@ -53,7 +51,7 @@ struct SearchOptions {
   // search itself draws no random numbers.
   int tour_restarts = 8;
   std::uint64_t seed = 1;
-  WarpOptions warp;
+  RepulsionOptions repulsion;  // a*, b*: the warping away from the wire built so far
 
   void validate() const;  // throws OptionError naming the option
 };
@@ -82,24 +80,43 @@ struct WirePath {
   // pieces[k] = index in `vertices` where piece k ends; piece 0 is the start's site edge, then
   // one piece per visited site (the way there and its site edge), then the closing piece.
   std::vector<int> piece_ends;
+  // Per piece, the index in `vertices` where its site edge begins (the way there ends): piece 0
+  // begins with its edge (0); the closing piece has none (its edge begins at its end).
+  std::vector<int> piece_edge_begins;
   double length = 0.0;         // on the surface
   double warped_length = 0.0;  // on the warped surface, each piece as it was when laid
   double score() const { return length > 0.0 ? warped_length / length : 0.0; }
-  // Per vertex of the mesh: heat distance to the whole wire, and the sum over pieces of the
-  // Gaussian fields of their distances (for the redundancy error, METHOD.md §7).
+  // Per vertex of the mesh: the heat distance to the whole wire (the minimum over its pieces),
+  // and to each piece (in piece order; single precision, shared between the wires of the beam that
+  // have the piece in common). The ranking builds its Gaussian fields from these.
   Eigen::VectorXd distance;
-  Eigen::VectorXd piece_field_sum;
+  std::vector<std::shared_ptr<const Eigen::VectorXf>> piece_distances;
 };
 
 struct SearchInput {
   const TriMesh* mesh = nullptr;
   const SurfaceGraph* graph = nullptr;
   const HeatGeodesics* heat = nullptr;  // factored on *mesh
-  std::vector<int> sites;               // landmark vertices, at least 1
-  Eigen::VectorXd attraction;           // w per vertex (METHOD.md §5)
-  Vec3 across = Vec3::UnitX();          // direction of the site edges (the view's right vector)
+  std::vector<int> sites;               // landmark vertices (with fixed_runs, at least 1 in all)
+  // Fixed runs: vertex paths the wire must contain as they are (locked pieces of an edited wire).
+  // Each is treated as one more site whose site edge is the run itself, entered at either end;
+  // in site_order they come after the sites, as sites.size() + run index.
+  std::vector<std::vector<int>> fixed_runs;
+  Eigen::VectorXd attraction;   // w per vertex (METHOD.md §5)
+  Vec3 across = Vec3::UnitX();  // direction of the site edges (the view's right vector)
   double mean_edge_length = 0.0;
 };
+
+// A search's result: the complete closed wires and the site edges they were laid with (one per
+// site, then one per fixed run: a fixed run's edge is the run).
+struct SearchResult {
+  std::vector<WirePath> wires;
+  std::vector<SiteEdge> edges;
+};
+
+// The beam search, or with `tour` the baseline below.
+SearchResult search_wires(const SearchInput& input, const SearchOptions& options, bool tour,
+                          const Progress& progress = {});
 
 // The beam search. Returns the complete closed wires, best score first (at most M, fewer when
 // duplicates collapsed). Deterministic for any thread count. Progress stage "search".

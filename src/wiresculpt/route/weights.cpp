@@ -4,20 +4,23 @@
 #include <string>
 
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/core/format.h"
 
 namespace ws {
 
-void WarpOptions::validate() const {
-  auto check = [](bool ok, const std::string& what) {
-    if (!ok) throw OptionError(what);
-  };
-  check(std::isfinite(a) && a >= 0.0 && a <= 2.0,
-        "--a must be in [0, 2], got " + std::to_string(a));
-  check(std::isfinite(b) && b >= 0.0, "--b must be >= 0, got " + std::to_string(b));
-  check(std::isfinite(a_star) && a_star >= 0.0 && a_star < 2.0,
-        "--a-star must be in [0, 2), got " + std::to_string(a_star));
-  check(std::isfinite(b_star) && b_star >= 0.0,
-        "--b-star must be >= 0, got " + std::to_string(b_star));
+void AttractionOptions::validate() const {
+  if (!(std::isfinite(a) && a >= 0.0 && a <= 2.0))
+    throw OptionError("a", "a must be in [0, 2], got " + format_shortest(a));
+  if (!(std::isfinite(b) && b >= 0.0))
+    throw OptionError("b", "b must be >= 0, got " + format_shortest(b));
+}
+
+void RepulsionOptions::validate() const {
+  if (!(std::isfinite(a_star) && a_star >= 0.0 && a_star < 2.0))
+    throw OptionError("a-star", "a-star must be in [0, 2), got " + format_shortest(a_star) +
+                                    " (at 2 the repulsion weight would vanish on the wire)");
+  if (!(std::isfinite(b_star) && b_star >= 0.0))
+    throw OptionError("b-star", "b-star must be >= 0, got " + format_shortest(b_star));
 }
 
 double logistic_weight(double x, double a, double b, double mean_edge_length) {

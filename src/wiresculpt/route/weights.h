@@ -7,13 +7,22 @@
 
 namespace ws {
 
-struct WarpOptions {
-  double a = 1.8;        // attraction range, in [0, 2]: on a feature line w = 1 - a/2
-  double b = 0.5;        // attraction steepness, in [0, inf): larger = narrower attraction
+// The attraction of the feature lines (params keys "a", "b"): owned by the feature stage, which
+// computes the attraction weights.
+struct AttractionOptions {
+  double a = 1.8;  // attraction range, in [0, 2]: on a feature line w = 1 - a/2
+  double b = 0.5;  // attraction steepness, in [0, inf): larger = narrower attraction
+
+  // Throws OptionError naming the first key out of range.
+  void validate() const;
+};
+
+// The repulsion of the wire built so far (params keys "a-star", "b-star"): owned by the search.
+struct RepulsionOptions {
   double a_star = 1.98;  // repulsion range, in [0, 2)
   double b_star = 0.5;   // repulsion steepness, in [0, inf)
 
-  // Throws OptionError naming the first option out of range.
+  // Throws OptionError naming the first key out of range.
   void validate() const;
 };
 
@@ -27,13 +36,13 @@ Eigen::VectorXd logistic_weights(const Eigen::VectorXd& distances, double a, dou
 
 // Attraction weights w from distances to the feature lines.
 inline Eigen::VectorXd attraction_weights(const Eigen::VectorXd& distance_to_features,
-                                          const WarpOptions& o, double mean_edge_length) {
+                                          const AttractionOptions& o, double mean_edge_length) {
   return logistic_weights(distance_to_features, o.a, o.b, mean_edge_length);
 }
 
 // Repulsion weights w* from distances to the path built so far.
 inline Eigen::VectorXd repulsion_weights(const Eigen::VectorXd& distance_to_path,
-                                         const WarpOptions& o, double mean_edge_length) {
+                                         const RepulsionOptions& o, double mean_edge_length) {
   return logistic_weights(distance_to_path, o.a_star, o.b_star, mean_edge_length);
 }
 
