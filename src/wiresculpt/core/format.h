@@ -10,6 +10,9 @@ namespace ws {
 // is written without a minus sign ("0.00", never "-0.00").
 std::string format_fixed(double v, int decimals);
 
+// Appends format_fixed(v, decimals) to out without a temporary string.
+void append_fixed(std::string& out, double v, int decimals);
+
 // The shortest text that reads back as exactly v ("0.1", "1e-07", "123456"); -0 is "0".
 std::string format_shortest(double v);
 

@@ -1,42 +1,154 @@
 #include "wiresculpt/export/curve_files.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/core/format.h"
 #include "wiresculpt/export/svg.h"
 #include "wiresculpt/export/templates.h"
 
 namespace ws {
 namespace {
 
-// Shortest round-trip text of v, locale-independent; -0 is written as 0.
-std::string num(double v) {
-  if (v == 0.0) v = 0.0;
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+// Appends "x y z" (or with another separator), each coordinate in its shortest round-trip text.
+void append_xyz(std::string& out, const Eigen::RowVector3d& p, const char* sep = " ") {
+  append_shortest(out, p.x());
+  out += sep;
+  append_shortest(out, p.y());
+  out += sep;
+  append_shortest(out, p.z());
 }
 
-// Fixed 2 decimals (0.01 mm on paper), locale-independent.
-std::string num2(double v) {
-  if (std::abs(v) < 0.005) v = 0.0;
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 2);
-  return std::string(buf, r.ptr);
-}
-
-std::string xyz(const Eigen::RowVector3d& p, const char* sep = " ") {
-  return num(p.x()) + sep + num(p.y()) + sep + num(p.z());
+// Appends " k" for every number of a list.
+void append_list(std::string& out, const std::vector<double>& values) {
+  for (double v : values) {
+    out += ' ';
+    append_shortest(out, v);
+  }
 }
 
 void require_positive(double v, const char* what) {
   if (!(std::isfinite(v) && v > 0.0)) {
-    throw OptionError(std::string(what) + " must be positive and finite, got " + num(v));
+    throw OptionError(std::string(what) + " must be positive and finite, got " +
+                      format_shortest(v));
   }
+}
+
+// One view of the wire for wire_svg: its projection on the view's (right, up) plane, in mm.
+struct Panel {
+  std::string name;
+  std::vector<Vec2> xy;
+  Vec2 lo = Vec2::Constant(INFINITY), hi = Vec2::Constant(-INFINITY);
+  double width = 0.0, height = 0.0;  // of the panel, with its padding and title band
+};
+
+constexpr double kPanelHeadMm = 8.0, kStripMm = 16.0;
+
+// The front, side and top panels of points along the wire.
+std::vector<Panel> wire_panels(const std::vector<Vec3>& pts, const Vec3& up, const Vec3& front,
+                               double pad) {
+  std::vector<Panel> panels;
+  for (TemplateView v : {TemplateView::kFront, TemplateView::kSide, TemplateView::kTop}) {
+    const ProjectionAxes axes = template_axes(v, up, front);
+    Panel p;
+    p.name = template_view_name(v);
+    for (const Vec3& q : pts) {
+      const Vec2 xy(q.dot(axes.right), q.dot(axes.up));
+      p.xy.push_back(xy);
+      p.lo = p.lo.cwiseMin(xy);
+      p.hi = p.hi.cwiseMax(xy);
+    }
+    p.width = std::max(p.hi.x() - p.lo.x() + 2.0 * pad, 60.0);
+    p.height = p.hi.y() - p.lo.y() + 2.0 * pad + kPanelHeadMm;
+    panels.push_back(std::move(p));
+  }
+  return panels;
+}
+
+// Panel p at x0, the curve centred in it (y flips so the image's up is up on paper), its name,
+// its start, and the line that separates it from the next panel.
+void draw_panel(SvgDocument& doc, const Panel& p, double x0, double panel_h, double total_w,
+                double wire_diameter_mm) {
+  const Vec2 offset(x0 + 0.5 * (p.width - (p.hi.x() - p.lo.x())),
+                    kPanelHeadMm + 0.5 * (panel_h - kPanelHeadMm + (p.hi.y() - p.lo.y())));
+  auto map = [&](const Vec2& q) {
+    return Vec2(offset.x() + q.x() - p.lo.x(), offset.y() - (q.y() - p.lo.y()));
+  };
+  doc.add(SvgElement("text")
+              .attr("x", x0 + 4.0)
+              .attr("y", 6.0, 0)
+              .attr("font-size", 4.0, 0)
+              .attr("font-family", "sans-serif"),
+          p.name);
+  std::vector<Vec2> pts;
+  pts.reserve(p.xy.size());
+  for (const Vec2& q : p.xy) pts.push_back(map(q));
+  doc.add(SvgElement("polygon")
+              .attr("fill", "none")
+              .attr("stroke", "#333333")
+              .attr("stroke-width", wire_diameter_mm)
+              .attr("stroke-linejoin", "round")
+              .points(pts));
+  const Vec2 s0 = pts.front();
+  doc.add(SvgElement("circle")
+              .attr("cx", s0.x())
+              .attr("cy", s0.y())
+              .attr("r", std::max(1.5, wire_diameter_mm))
+              .attr("fill", "#1a7f37"));
+  doc.add(SvgElement("text")
+              .attr("x", s0.x() + 3.0)
+              .attr("y", s0.y() - 3.0)
+              .attr("font-size", 3.0, 0)
+              .attr("font-family", "sans-serif")
+              .attr("fill", "#1a7f37"),
+          "START");
+  const double x1 = x0 + p.width;
+  if (x1 < total_w - 1e-9) {
+    doc.add(SvgElement("line")
+                .attr("x1", x1)
+                .attr("y1", 0.0, 0)
+                .attr("x2", x1)
+                .attr("y2", panel_h)
+                .attr("stroke", "#bbbbbb")
+                .attr("stroke-width", 0.2, 1));
+  }
+}
+
+// The 50 mm scale bar and the note under the panels.
+void draw_scale_and_note(SvgDocument& doc, double panel_h, const std::string& note) {
+  const double bar_y = panel_h + 9.0;
+  doc.add(SvgElement("line")
+              .attr("x1", 5.0, 0)
+              .attr("y1", bar_y)
+              .attr("x2", 55.0, 0)
+              .attr("y2", bar_y)
+              .attr("stroke", "#000000")
+              .attr("stroke-width", 0.5, 1));
+  for (double x : {5.0, 55.0}) {
+    doc.add(SvgElement("line")
+                .attr("x1", x)
+                .attr("y1", bar_y - 2.0)
+                .attr("x2", x)
+                .attr("y2", bar_y + 2.0)
+                .attr("stroke", "#000000")
+                .attr("stroke-width", 0.3, 1));
+  }
+  doc.add(SvgElement("text")
+              .attr("x", 30.0, 0)
+              .attr("y", bar_y + 5.5)
+              .attr("font-size", 3.0, 0)
+              .attr("font-family", "sans-serif")
+              .attr("text-anchor", "middle"),
+          "50 mm");
+  doc.add(SvgElement("text")
+              .attr("x", 60.0, 0)
+              .attr("y", bar_y + 1.2)
+              .attr("font-size", 3.2, 1)
+              .attr("font-family", "sans-serif"),
+          note);
 }
 
 }  // namespace
@@ -56,20 +168,28 @@ std::string wire_obj(const ClosedBSpline& mm, const Eigen::MatrixX3d& polyline,
          std::to_string(wrapped.rows()) +
          " wrapped CVs (the first 3 repeated at the end) over t in [0, " + std::to_string(n) +
          "], with " + std::to_string(knots.size()) + " knots (#CVs + degree + 1).\n";
-  out += "# Wire length: " + num(mm.length()) + (units == "mm" ? " mm" : "") + ".\n";
+  out += "# Wire length: " + format_shortest(mm.length()) + (units == "mm" ? " mm" : "") + ".\n";
 
   out += "o " + name + "_curve\ng " + name + "_curve\n";
-  for (int i = 0; i < n; ++i) out += "v " + xyz(mm.control_points.row(i)) + "\n";
+  for (int i = 0; i < n; ++i) {
+    out += "v ";
+    append_xyz(out, mm.control_points.row(i));
+    out += '\n';
+  }
   out += "cstype bspline\ndeg 3\ncurv 0 " + std::to_string(n);
   // The wrapped CVs are P_0 .. P_{n-1}, P_0, P_1, P_2: OBJ indices 1..n, then 1, 2, 3.
   for (int i = 0; i < wrapped.rows(); ++i) out += " " + std::to_string(i % n + 1);
   out += "\nparm u";
-  for (double k : knots) out += " " + num(k);
+  append_list(out, knots);
   out += "\nend\n";
 
   if (polyline.rows() > 0) {
     out += "o " + name + "_polyline\ng " + name + "_polyline\n";
-    for (int i = 0; i < polyline.rows(); ++i) out += "v " + xyz(polyline.row(i)) + "\n";
+    for (int i = 0; i < polyline.rows(); ++i) {
+      out += "v ";
+      append_xyz(out, polyline.row(i));
+      out += '\n';
+    }
     out += "l";
     for (int i = 0; i < polyline.rows(); ++i) out += " " + std::to_string(n + 1 + i);
     out += " " + std::to_string(n + 1) + "\n";  // closed: back to the first point
@@ -95,7 +215,8 @@ std::string wire_maya_ascii(const ClosedBSpline& mm, double wire_radius_mm,
   out += "//Name: " + options.file_name + "\n";
   out += "//Codeset: UTF-8\n";
   out += "// Written by WireSculpt: the wire as a periodic cubic NURBS curve, in centimetres.\n";
-  out += "// Wire length " + num(mm.length()) + " mm, radius " + num(wire_radius_mm) + " mm.\n";
+  out += "// Wire length " + format_shortest(mm.length()) + " mm, radius " +
+         format_shortest(wire_radius_mm) + " mm.\n";
   out += "requires maya \"2018\";\n";
   out += "currentUnit -l centimeter -a degree -t film;\n";
   out += "fileInfo \"application\" \"maya\";\n";
@@ -107,9 +228,13 @@ std::string wire_maya_ascii(const ClosedBSpline& mm, double wire_radius_mm,
   out += "\tsetAttr \".cc\" -type \"nurbsCurve\"\n";
   out += "\t\t3 " + std::to_string(n) + " 2 no 3\n";
   out += "\t\t" + std::to_string(knots.size());
-  for (double k : knots) out += " " + num(k);
+  append_list(out, knots);
   out += "\n\t\t" + std::to_string(cvs.rows()) + "\n";
-  for (int i = 0; i < cvs.rows(); ++i) out += "\t\t" + xyz(cvs.row(i)) + "\n";
+  for (int i = 0; i < cvs.rows(); ++i) {
+    out += "\t\t";
+    append_xyz(out, cvs.row(i));
+    out += '\n';
+  }
   out += "\t\t;\n";
 
   if (options.tube) {
@@ -127,9 +252,12 @@ std::string wire_maya_ascii(const ClosedBSpline& mm, double wire_radius_mm,
     out += "createNode nurbsSurface -n \"wireTubeShape\" -p \"wireTube\";\n";
     out += "\tsetAttr -k off \".v\";\n";
     out += "createNode makeNurbCircle -n \"makeNurbCircle1\";\n";
-    out += "\tsetAttr \".c\" -type \"double3\" " + xyz(c0.transpose()) + " ;\n";
-    out += "\tsetAttr \".nr\" -type \"double3\" " + xyz(tangent.transpose()) + " ;\n";
-    out += "\tsetAttr \".r\" " + num(wire_radius_mm * kCmPerMm) + ";\n";
+    out += "\tsetAttr \".c\" -type \"double3\" ";
+    append_xyz(out, c0.transpose());
+    out += " ;\n\tsetAttr \".nr\" -type \"double3\" ";
+    append_xyz(out, tangent.transpose());
+    out += " ;\n";
+    out += "\tsetAttr \".r\" " + format_shortest(wire_radius_mm * kCmPerMm) + ";\n";
     out += "\tsetAttr \".s\" " + std::to_string(options.profile_sections) + ";\n";
     out += "createNode extrude -n \"extrude1\";\n";
     out += "\tsetAttr \".et\" 2;\n";     // tube: the profile turns with the path
@@ -169,12 +297,18 @@ std::string wire_usda(const ClosedBSpline& mm, double wire_width_mm, UpAxis up) 
   out += "        point3f[] points = [";
   for (int i = 0; i < n; ++i) {
     if (i) out += ", ";
-    out += "(" + xyz(P.row(i), ", ") + ")";
+    out += '(';
+    append_xyz(out, P.row(i), ", ");
+    out += ')';
   }
   out += "]\n";
-  out += "        float[] widths = [" + num(wire_width_mm) +
+  out += "        float[] widths = [" + format_shortest(wire_width_mm) +
          "] (\n            interpolation = \"constant\"\n        )\n";
-  out += "        float3[] extent = [(" + xyz(lo, ", ") + "), (" + xyz(hi, ", ") + ")]\n";
+  out += "        float3[] extent = [(";
+  append_xyz(out, lo, ", ");
+  out += "), (";
+  append_xyz(out, hi, ", ");
+  out += ")]\n";
   out += "    }\n}\n";
   return out;
 }
@@ -189,93 +323,28 @@ std::string wire_svg(const ClosedBSpline& mm, const Vec3& up, const Vec3& front,
   std::vector<Vec3> pts(m);
   for (int i = 0; i < m; ++i) pts[i] = mm.evaluate(ts[i]);
 
-  const double pad = 10.0 + 0.5 * wire_diameter_mm, head = 8.0, strip = 16.0;
-  struct Panel {
-    std::string name;
-    std::vector<Vec2> xy;  // (right, up) coordinates, mm
-    Vec2 lo, hi;
-    double width = 0.0, height = 0.0;
-  };
-  std::vector<Panel> panels;
-  for (TemplateView v : {TemplateView::kFront, TemplateView::kSide, TemplateView::kTop}) {
-    const ProjectionAxes axes = template_axes(v, up, front);
-    Panel p;
-    p.name = template_view_name(v);
-    p.lo = Vec2::Constant(INFINITY);
-    p.hi = Vec2::Constant(-INFINITY);
-    for (const Vec3& q : pts) {
-      const Vec2 xy(q.dot(axes.right), q.dot(axes.up));
-      p.xy.push_back(xy);
-      p.lo = p.lo.cwiseMin(xy);
-      p.hi = p.hi.cwiseMax(xy);
-    }
-    p.width = std::max(p.hi.x() - p.lo.x() + 2.0 * pad, 60.0);
-    p.height = p.hi.y() - p.lo.y() + 2.0 * pad + head;
-    panels.push_back(std::move(p));
-  }
+  const std::vector<Panel> panels = wire_panels(pts, up, front, 10.0 + 0.5 * wire_diameter_mm);
   double total_w = 0.0, panel_h = 0.0;
   for (const Panel& p : panels) {
     total_w += p.width;
     panel_h = std::max(panel_h, p.height);
   }
   total_w = std::max(total_w, 150.0);
-  const double total_h = panel_h + strip;
+  const double total_h = panel_h + kStripMm;
 
-  std::string body;
-  const std::string stroke_w = num2(wire_diameter_mm);
+  SvgDocument doc(total_w, total_h);
+  doc.set_physical_size_mm(total_w, total_h);
   double x0 = 0.0;
   for (const Panel& p : panels) {
-    // Centre the curve in its panel; y flips so the image's up is up on paper.
-    const Vec2 offset(x0 + 0.5 * (p.width - (p.hi.x() - p.lo.x())),
-                      head + 0.5 * (panel_h - head + (p.hi.y() - p.lo.y())));
-    auto map = [&](const Vec2& q) {
-      return Vec2(offset.x() + q.x() - p.lo.x(), offset.y() - (q.y() - p.lo.y()));
-    };
-    body += "<text x=\"" + num2(x0 + 4.0) + "\" y=\"6\" font-size=\"4\" " +
-            "font-family=\"sans-serif\">" + p.name + "</text>\n";
-    body += "<polygon fill=\"none\" stroke=\"#333333\" stroke-width=\"" + stroke_w +
-            "\" stroke-linejoin=\"round\" points=\"";
-    for (std::size_t i = 0; i < p.xy.size(); ++i) {
-      const Vec2 s = map(p.xy[i]);
-      if (i) body += ' ';
-      body += num2(s.x()) + "," + num2(s.y());
-    }
-    body += "\"/>\n";
-    const Vec2 s0 = map(p.xy[0]);
-    body += "<circle cx=\"" + num2(s0.x()) + "\" cy=\"" + num2(s0.y()) + "\" r=\"" +
-            num2(std::max(1.5, wire_diameter_mm)) + "\" fill=\"#1a7f37\"/>\n";
-    body += "<text x=\"" + num2(s0.x() + 3.0) + "\" y=\"" + num2(s0.y() - 3.0) +
-            "\" font-size=\"3\" font-family=\"sans-serif\" fill=\"#1a7f37\">START</text>\n";
+    draw_panel(doc, p, x0, panel_h, total_w, wire_diameter_mm);
     x0 += p.width;
-    if (x0 < total_w - 1e-9) {
-      body += "<line x1=\"" + num2(x0) + "\" y1=\"0\" x2=\"" + num2(x0) + "\" y2=\"" +
-              num2(panel_h) + "\" stroke=\"#bbbbbb\" stroke-width=\"0.2\"/>\n";
-    }
   }
-  // Scale bar and note.
-  const double bar_y = panel_h + 9.0;
-  body += "<line x1=\"5\" y1=\"" + num2(bar_y) + "\" x2=\"55\" y2=\"" + num2(bar_y) +
-          "\" stroke=\"#000000\" stroke-width=\"0.5\"/>\n";
-  for (double x : {5.0, 55.0}) {
-    body += "<line x1=\"" + num2(x) + "\" y1=\"" + num2(bar_y - 2.0) + "\" x2=\"" + num2(x) +
-            "\" y2=\"" + num2(bar_y + 2.0) + "\" stroke=\"#000000\" stroke-width=\"0.3\"/>\n";
-  }
-  body += "<text x=\"30\" y=\"" + num2(bar_y + 5.5) +
-          "\" font-size=\"3\" font-family=\"sans-serif\" text-anchor=\"middle\">50 mm</text>\n";
-  std::string note = "Drawing in mm, 1:1 when printed at 100 %; wire length " + num2(length) +
-                     " mm, diameter " + num2(wire_diameter_mm) + " mm.";
+  std::string note = "Drawing in mm, 1:1 when printed at 100 %; wire length " +
+                     format_fixed(length, 2) + " mm, diameter " +
+                     format_fixed(wire_diameter_mm, 2) + " mm.";
   if (!title.empty()) note = title + " \xe2\x80\x94 " + note;
-  body += "<text x=\"60\" y=\"" + num2(bar_y + 1.2) +
-          "\" font-size=\"3.2\" font-family=\"sans-serif\">" + xml_escape(note) + "</text>\n";
-
-  std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + num2(total_w) +
-         "mm\" height=\"" + num2(total_h) + "mm\" viewBox=\"0 0 " + num2(total_w) + " " +
-         num2(total_h) + "\">\n";
-  out += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
-  out += body;
-  out += "</svg>\n";
-  return out;
+  draw_scale_and_note(doc, panel_h, note);
+  return doc.str();
 }
 
 }  // namespace ws

@@ -35,11 +35,73 @@ ViewDirection side_view_of(const ViewDirection& main) {
   return ViewDirection{az, 0.0, name};
 }
 
+namespace {
+
+// Each feature line in its family's colour, split into runs of visible and hidden points (the
+// hidden ones faint). `to_px` maps a model point into the picture.
+template <class ToPx>
+void draw_feature_lines(SvgDocument& doc, const TriMesh& mesh, const FeatureLines& lines,
+                        const DepthImage& depth, double tol, const ToPx& to_px) {
+  for (const FeatureLine& line : lines.lines) {
+    std::vector<Vec2> run;
+    bool run_visible = true;
+    auto flush = [&] {
+      if (run.size() >= 2)
+        doc.polyline(run, feature_family_color(line.family), run_visible ? 1.8 : 1.0, false,
+                     run_visible ? 1.0 : 0.25);
+      run.clear();
+    };
+    for (const SurfacePoint& sp : line.points) {
+      const Vec3 p = position(mesh, sp);
+      const bool vis = depth.visible(p, tol);
+      if (!run.empty() && vis != run_visible) {
+        const Vec2 last = run.back();
+        flush();
+        run.push_back(last);
+      }
+      run_visible = vis;
+      run.push_back(to_px(p));
+    }
+    flush();
+  }
+}
+
+// Numbered dots (0-based, as in features.json), pale where hidden.
+template <class ToPx>
+void draw_sites(SvgDocument& doc, const LandmarkSet& sites, const DepthImage& depth, double tol,
+                const ToPx& to_px) {
+  for (std::size_t i = 0; i < sites.sites.size(); ++i) {
+    const Vec3 p = sites.sites[i].position;
+    const bool vis = depth.visible(p, tol);
+    const Vec2 c = to_px(p);
+    doc.circle(c, 7.5, vis ? "#ff8c1a" : "#ffd3a6", "#7a3d00", 1.0);
+    doc.text(Vec2(c.x(), c.y() + 3.5), std::to_string(i), 9.5, "#000", "middle");
+  }
+}
+
+// The families present, and the sites, in a row at height y.
+void draw_legend(SvgDocument& doc, const FeatureLines& lines, double y) {
+  double x = 12.0;
+  for (FeatureFamily f :
+       {FeatureFamily::kContours, FeatureFamily::kSuggestive, FeatureFamily::kRidges,
+        FeatureFamily::kValleys, FeatureFamily::kApparent}) {
+    if (lines.count(f) == 0) continue;
+    doc.line(Vec2(x, y - 4), Vec2(x + 24, y - 4), feature_family_color(f), 2.5);
+    const std::string name(feature_family_name(f));
+    doc.text(Vec2(x + 30, y), name, 12, "#333");
+    x += 40 + 8.0 * static_cast<double>(name.size());
+  }
+  doc.circle(Vec2(x + 6, y - 4), 6, "#ff8c1a", "#7a3d00", 1.0);
+  doc.text(Vec2(x + 16, y), "landmark sites (faint: hidden)", 12, "#333");
+}
+
+}  // namespace
+
 std::string features_svg(const TriMesh& mesh, const FeatureLines& lines, const LandmarkSet& sites,
                          std::span<const DrawingPanel> panels, double panel_size) {
   const double legend_h = 40.0, title_h = 28.0;
   SvgDocument doc(panel_size * static_cast<double>(panels.size()), panel_size + title_h + legend_h);
-  const double l = mean_edge_length(mesh);
+  const double tol = 2.0 * mean_edge_length(mesh);
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const View& view = panels[k].view;
     auto proj = [&](const Vec3& p) { return project(view, p); };
@@ -61,52 +123,10 @@ std::string features_svg(const TriMesh& mesh, const FeatureLines& lines, const L
     doc.text(Vec2(shift.x() + panel_size / 2, 20), panels[k].title, 15, "#333", "middle");
 
     const DepthImage depth(mesh, proj, [&](const Vec3& p) { return view_depth(view, p); });
-    const double tol = 2.0 * l;
-    for (const FeatureLine& line : lines.lines) {
-      // Split each line into runs of visible and hidden points.
-      std::vector<Vec2> run;
-      bool run_visible = true;
-      auto flush = [&] {
-        if (run.size() >= 2)
-          doc.polyline(run, feature_family_color(line.family), run_visible ? 1.8 : 1.0, false,
-                       run_visible ? 1.0 : 0.25);
-        run.clear();
-      };
-      for (const SurfacePoint& sp : line.points) {
-        const Vec3 p = position(mesh, sp);
-        const bool vis = depth.visible(p, tol);
-        if (!run.empty() && vis != run_visible) {
-          const Vec2 last = run.back();
-          flush();
-          run.push_back(last);
-        }
-        run_visible = vis;
-        run.push_back(to_px(p));
-      }
-      flush();
-    }
-    for (std::size_t i = 0; i < sites.sites.size(); ++i) {
-      const Vec3 p = sites.sites[i].position;
-      const bool vis = depth.visible(p, tol);
-      const Vec2 c = to_px(p);
-      doc.circle(c, 7.5, vis ? "#ff8c1a" : "#ffd3a6", "#7a3d00", 1.0);
-      doc.text(Vec2(c.x(), c.y() + 3.5), std::to_string(i), 9.5, "#000", "middle");
-    }
+    draw_feature_lines(doc, mesh, lines, depth, tol, to_px);
+    draw_sites(doc, sites, depth, tol, to_px);
   }
-  // Legend: the families present.
-  double x = 12.0;
-  const double y = panel_size + title_h + 24.0;
-  for (FeatureFamily f :
-       {FeatureFamily::kContours, FeatureFamily::kSuggestive, FeatureFamily::kRidges,
-        FeatureFamily::kValleys, FeatureFamily::kApparent}) {
-    if (lines.count(f) == 0) continue;
-    doc.line(Vec2(x, y - 4), Vec2(x + 24, y - 4), feature_family_color(f), 2.5);
-    const std::string name(feature_family_name(f));
-    doc.text(Vec2(x + 30, y), name, 12, "#333");
-    x += 40 + 8.0 * static_cast<double>(name.size());
-  }
-  doc.circle(Vec2(x + 6, y - 4), 6, "#ff8c1a", "#7a3d00", 1.0);
-  doc.text(Vec2(x + 16, y), "landmark sites (faint: hidden)", 12, "#333");
+  draw_legend(doc, lines, panel_size + title_h + 24.0);
   return doc.str();
 }
 
@@ -260,10 +280,14 @@ std::string wires_overview_svg(const TriMesh& mesh, std::span<const WireDrawing>
   for (std::size_t i = 0; i < wires.size(); ++i) {
     const int r = static_cast<int>(i) / columns, c = static_cast<int>(i) % columns;
     const Vec2 origin(cell_w * c, 30.0 + cell_h * r);
-    doc.raw("<rect x=\"" + std::to_string(origin.x() + 3) + "\" y=\"" +
-            std::to_string(origin.y() + 3) + "\" width=\"" + std::to_string(cell_w - 6) +
-            "\" height=\"" + std::to_string(cell_h - 6) +
-            "\" fill=\"none\" stroke=\"#cccccc\" rx=\"6\"/>\n");
+    doc.add(SvgElement("rect")
+                .attr("x", origin.x() + 3, 6)
+                .attr("y", origin.y() + 3, 6)
+                .attr("width", cell_w - 6, 6)
+                .attr("height", cell_h - 6, 6)
+                .attr("fill", "none")
+                .attr("stroke", "#cccccc")
+                .attr("rx", 6.0, 0));
     for (std::size_t k = 0; k < views.size(); ++k) {
       PanelFrame f = frames[k];
       f.shift = origin + Vec2(8.0 + panel_size * static_cast<double>(k), 4.0);

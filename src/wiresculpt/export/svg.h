@@ -1,24 +1,49 @@
-// A small SVG writer and the model's silhouette as outline polygons, for the pictures the tool
-// writes (feature lines over the silhouette, candidate wires, templates).
+// The one SVG writer of the project, and the model's silhouette and depth image for the pictures
+// it draws (feature lines over the silhouette, candidate wires, templates, curve files).
 #pragma once
 
 #include <Eigen/Core>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "wiresculpt/core/types.h"
 #include "wiresculpt/mesh/tri_mesh.h"
 
 namespace ws {
 
 using Polygon2 = std::vector<Vec2>;
 
-// An SVG document in user units (y down, as SVG has it). Coordinates are written with 2 decimals.
+// One SVG element: its tag and its attributes, written in the order they are added. Numbers are
+// written with a fixed number of decimals (2 by default, 0.01 user unit), independent of the C
+// locale (core/format.h); text values are escaped.
+class SvgElement {
+ public:
+  explicit SvgElement(std::string_view tag);
+  SvgElement& attr(std::string_view name, std::string_view value);
+  SvgElement& attr(std::string_view name, double value, int decimals = 2);
+  // points="x,y x,y ..." (2 decimals), for <polyline> and <polygon>.
+  SvgElement& points(const std::vector<Vec2>& pts);
+
+  // "<tag a="v" .../>" and "<tag a="v" ...>text</tag>" (text escaped), each with a newline.
+  std::string str() const;
+  std::string str(std::string_view text) const;
+
+ private:
+  std::string tag_;
+  std::string attrs_;  // " a=\"v\"" for each attribute
+};
+
+// An SVG document in user units (y down, as SVG has it). The drawing calls below write
+// coordinates with 2 decimals; add() writes any element built with SvgElement.
 class SvgDocument {
  public:
   SvgDocument(double width, double height, std::string background = "#ffffff");
   // Physical size for printing: width_mm x height_mm, with the same user-unit viewBox.
   void set_physical_size_mm(double width_mm, double height_mm);
+  // A <title>, written first, before the background.
+  void set_title(std::string title);
 
   void polyline(const std::vector<Vec2>& points, const std::string& stroke, double width,
                 bool closed = false, double opacity = 1.0);
@@ -30,19 +55,21 @@ class SvgDocument {
   void line(const Vec2& a, const Vec2& b, const std::string& stroke, double width);
   void text(const Vec2& at, const std::string& s, double size, const std::string& fill = "#000",
             const std::string& anchor = "start");
-  // Raw SVG markup (a <g>, a <title>): the caller is responsible for it being well-formed.
-  void raw(const std::string& markup);
+  // An element without content, or with `text` (escaped) as its content.
+  void add(const SvgElement& element);
+  void add(const SvgElement& element, std::string_view text);
   std::string str() const;
 
  private:
   double width_, height_;
   std::string size_attrs_;
+  std::string title_;
   std::string background_;
   std::string body_;
 };
 
 // Escapes &, <, >, " and ' for SVG text and attributes.
-std::string xml_escape(const std::string& s);
+std::string xml_escape(std::string_view s);
 
 // The outline of the mesh's projection under `project` (any 3D -> 2D map), as closed polygons in
 // the projected coordinates: the projected triangles are rasterised on a grid of `raster` cells
