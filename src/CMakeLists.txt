@@ -1,6 +1,6 @@
 # The library, one folder per pipeline stage. CGAL is linked privately: its headers are
 # included only by the few .cpp files that need it (repair, remeshing, closest points); so is
-# cairo (export/templates.cpp only).
+# cairo (export/templates_cairo.cpp only).
 file(GLOB WS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wiresculpt/*/*.cpp)
 add_library(wiresculpt STATIC ${WS_SOURCES})
 target_include_directories(wiresculpt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

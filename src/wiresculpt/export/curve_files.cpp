@@ -151,6 +151,45 @@ void draw_scale_and_note(SvgDocument& doc, double panel_h, const std::string& no
           note);
 }
 
+constexpr double kCmPerMm = 0.1;  // Maya files are in centimetres
+
+// The profile circle (the wire's cross-section at its start) and the extrude node that sweeps it
+// along wireCurveShape into the NURBS tube wireTube (see wire_maya_ascii).
+void append_maya_tube(std::string& out, const ClosedBSpline& mm, double wire_radius_mm,
+                      int profile_sections) {
+  const Vec3 c0 = mm.evaluate(0.0) * kCmPerMm;
+  Vec3 tangent = mm.derivative(0.0, 1);
+  if (tangent.norm() < 1e-12) {
+    // A cusp at the start: the chord to a nearby point gives the direction instead.
+    tangent = mm.evaluate(1e-3) - mm.evaluate(0.0);
+  }
+  tangent.normalize();
+  out += "createNode transform -n \"wireProfile\";\n";
+  out += "createNode nurbsCurve -n \"wireProfileShape\" -p \"wireProfile\";\n";
+  out += "\tsetAttr -k off \".v\";\n";
+  out += "createNode transform -n \"wireTube\";\n";
+  out += "createNode nurbsSurface -n \"wireTubeShape\" -p \"wireTube\";\n";
+  out += "\tsetAttr -k off \".v\";\n";
+  out += "createNode makeNurbCircle -n \"makeNurbCircle1\";\n";
+  out += "\tsetAttr \".c\" -type \"double3\" ";
+  append_xyz(out, c0.transpose());
+  out += " ;\n\tsetAttr \".nr\" -type \"double3\" ";
+  append_xyz(out, tangent.transpose());
+  out += " ;\n";
+  out += "\tsetAttr \".r\" " + format_shortest(wire_radius_mm * kCmPerMm) + ";\n";
+  out += "\tsetAttr \".s\" " + std::to_string(profile_sections) + ";\n";
+  out += "createNode extrude -n \"extrude1\";\n";
+  out += "\tsetAttr \".et\" 2;\n";     // tube: the profile turns with the path
+  out += "\tsetAttr \".fpt\" yes;\n";  // the surface lies on the path, not at the profile
+  out += "\tsetAttr \".ucp\" 1;\n";
+  out += "\tsetAttr \".upn\" yes;\n";
+  out += "connectAttr \"makeNurbCircle1.oc\" \"wireProfileShape.cr\";\n";
+  out += "connectAttr \"wireProfileShape.ws\" \"extrude1.pr\";\n";
+  out += "connectAttr \"wireCurveShape.ws\" \"extrude1.pt\";\n";
+  out += "connectAttr \"extrude1.os\" \"wireTubeShape.cr\";\n";
+  out += "connectAttr \"wireTubeShape.iog\" \":initialShadingGroup.dsm\" -na;\n";
+}
+
 }  // namespace
 
 std::string wire_obj(const ClosedBSpline& mm, const Eigen::MatrixX3d& polyline,
@@ -178,7 +217,10 @@ std::string wire_obj(const ClosedBSpline& mm, const Eigen::MatrixX3d& polyline,
   }
   out += "cstype bspline\ndeg 3\ncurv 0 " + std::to_string(n);
   // The wrapped CVs are P_0 .. P_{n-1}, P_0, P_1, P_2: OBJ indices 1..n, then 1, 2, 3.
-  for (int i = 0; i < wrapped.rows(); ++i) out += " " + std::to_string(i % n + 1);
+  for (int i = 0; i < wrapped.rows(); ++i) {
+    out += ' ';
+    out += std::to_string(i % n + 1);
+  }
   out += "\nparm u";
   append_list(out, knots);
   out += "\nend\n";
@@ -190,9 +232,13 @@ std::string wire_obj(const ClosedBSpline& mm, const Eigen::MatrixX3d& polyline,
       append_xyz(out, polyline.row(i));
       out += '\n';
     }
-    out += "l";
-    for (int i = 0; i < polyline.rows(); ++i) out += " " + std::to_string(n + 1 + i);
-    out += " " + std::to_string(n + 1) + "\n";  // closed: back to the first point
+    out += 'l';
+    for (int i = 0; i <= polyline.rows(); ++i) {
+      // Closed: the last index is the first point again.
+      out += ' ';
+      out += std::to_string(n + 1 + (i < polyline.rows() ? i : 0));
+    }
+    out += '\n';
   }
   return out;
 }
@@ -205,7 +251,6 @@ std::string wire_maya_ascii(const ClosedBSpline& mm, double wire_radius_mm,
     throw OptionError("wire_maya_ascii: profile_sections must be at least 4, got " +
                       std::to_string(options.profile_sections));
   }
-  constexpr double kCmPerMm = 0.1;
   const int n = mm.num_spans();
   const Eigen::MatrixX3d cvs = mm.wrapped_control_points() * kCmPerMm;
   const std::vector<double> knots = mm.maya_knot_vector();
@@ -237,39 +282,7 @@ std::string wire_maya_ascii(const ClosedBSpline& mm, double wire_radius_mm,
   }
   out += "\t\t;\n";
 
-  if (options.tube) {
-    const Vec3 c0 = mm.evaluate(0.0) * kCmPerMm;
-    Vec3 tangent = mm.derivative(0.0, 1);
-    if (tangent.norm() < 1e-12) {
-      // A cusp at the start: the chord to a nearby point gives the direction instead.
-      tangent = mm.evaluate(1e-3) - mm.evaluate(0.0);
-    }
-    tangent.normalize();
-    out += "createNode transform -n \"wireProfile\";\n";
-    out += "createNode nurbsCurve -n \"wireProfileShape\" -p \"wireProfile\";\n";
-    out += "\tsetAttr -k off \".v\";\n";
-    out += "createNode transform -n \"wireTube\";\n";
-    out += "createNode nurbsSurface -n \"wireTubeShape\" -p \"wireTube\";\n";
-    out += "\tsetAttr -k off \".v\";\n";
-    out += "createNode makeNurbCircle -n \"makeNurbCircle1\";\n";
-    out += "\tsetAttr \".c\" -type \"double3\" ";
-    append_xyz(out, c0.transpose());
-    out += " ;\n\tsetAttr \".nr\" -type \"double3\" ";
-    append_xyz(out, tangent.transpose());
-    out += " ;\n";
-    out += "\tsetAttr \".r\" " + format_shortest(wire_radius_mm * kCmPerMm) + ";\n";
-    out += "\tsetAttr \".s\" " + std::to_string(options.profile_sections) + ";\n";
-    out += "createNode extrude -n \"extrude1\";\n";
-    out += "\tsetAttr \".et\" 2;\n";     // tube: the profile turns with the path
-    out += "\tsetAttr \".fpt\" yes;\n";  // the surface lies on the path, not at the profile
-    out += "\tsetAttr \".ucp\" 1;\n";
-    out += "\tsetAttr \".upn\" yes;\n";
-    out += "connectAttr \"makeNurbCircle1.oc\" \"wireProfileShape.cr\";\n";
-    out += "connectAttr \"wireProfileShape.ws\" \"extrude1.pr\";\n";
-    out += "connectAttr \"wireCurveShape.ws\" \"extrude1.pt\";\n";
-    out += "connectAttr \"extrude1.os\" \"wireTubeShape.cr\";\n";
-    out += "connectAttr \"wireTubeShape.iog\" \":initialShadingGroup.dsm\" -na;\n";
-  }
+  if (options.tube) append_maya_tube(out, mm, wire_radius_mm, options.profile_sections);
   out += "// End of " + options.file_name + "\n";
   return out;
 }

@@ -148,8 +148,8 @@ TemplateLayout plan_template(const TemplateInput& input, TemplateView view,
                              const TemplateOptions& options = {});
 
 // One PDF with every page of the front, then the side, then the top view, each page of the
-// paper's size (1 mm = 72 / 25.4 pt). Written to a temporary file beside `path` and renamed into
-// place; throws ws::Error naming the path when cairo or the file system fails.
+// paper's size (1 mm = 72 / 25.4 pt). Made in memory and written atomically (core/files.h);
+// throws OutputError naming the path when cairo or the file system fails.
 void write_template_pdf(const std::string& path, const TemplateInput& input,
                         const TemplateOptions& options = {});
 
@@ -163,7 +163,7 @@ void write_template_svg(const std::string& path, const TemplateInput& input, Tem
 
 // A picture of one page of a view (0-based page, row by row) as PNG, at `pixels_per_mm`, for
 // documentation and for looking at the pages without a PDF viewer. Throws OptionError for a page
-// out of range, ws::Error when writing fails.
+// out of range, OutputError when writing fails.
 void write_template_page_png(const std::string& path, const TemplateInput& input, TemplateView view,
                              int page, const TemplateOptions& options = {},
                              double pixels_per_mm = 4.0);
