@@ -12,7 +12,9 @@ PACKAGES=(
   libtinyobjloader-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
   libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcairo2-dev                       # printable templates
+  libcairo2-dev fonts-dejavu-core     # printable templates (their text is set in DejaVu Sans)
+  poppler-utils                       # pdftotext: the test that the templates' text is searchable
+  locales                             # localedef's charmaps: the test of numbers under a comma locale
   python3 time                        # make bench: timing whole processes and writing the report
 )
 

@@ -80,6 +80,37 @@ TEST(Svg, DocumentIsWellFormedAndEscapesText) {
   EXPECT_EQ(s.rfind("</svg>\n"), s.size() - 7);
 }
 
+TEST(Svg, ElementsKeepTheirAttributeOrderAndDecimals) {
+  const std::string e = SvgElement("line")
+                            .attr("x1", 5.0, 0)
+                            .attr("y1", 1.005)
+                            .attr("x2", -0.001)
+                            .attr("stroke", "#000000")
+                            .attr("w", 0.1234567, 6)
+                            .str();
+  EXPECT_EQ(e, "<line x1=\"5\" y1=\"1.00\" x2=\"0.00\" stroke=\"#000000\" w=\"0.123457\"/>\n");
+  const std::string t = SvgElement("text").attr("title", "a\"b").str("x < y & z");
+  EXPECT_EQ(t, "<text title=\"a&quot;b\">x &lt; y &amp; z</text>\n");
+  const std::string p = SvgElement("polyline").points({Vec2(0, 0), Vec2(1.25, -2)}).str();
+  EXPECT_EQ(p, "<polyline points=\"0.00,0.00 1.25,-2.00\"/>\n");
+}
+
+TEST(Svg, DocumentHeaderWithPhysicalSizeAndTitle) {
+  SvgDocument doc(120.5, 80, "#ffffff");
+  doc.set_physical_size_mm(120.5, 80);
+  doc.set_title("front & side");
+  doc.add(SvgElement("circle").attr("r", 2.0));
+  const std::string s = doc.str();
+  EXPECT_EQ(s,
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"120.50mm\" "
+            "height=\"80.00mm\" viewBox=\"0 0 120.50 80.00\">\n"
+            "<title>front &amp; side</title>\n"
+            "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n"
+            "<circle r=\"2.00\"/>\n"
+            "</svg>\n");
+}
+
 TEST(Svg, FitKeepsAspectAndFlipsY) {
   const Fit2 fit(Vec2(0, 0), Vec2(2, 1), 200, 200, 10);
   EXPECT_NEAR(fit.scale, 90.0, 1e-12);

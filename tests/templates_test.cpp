@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -370,12 +372,55 @@ TEST(TemplatePdf, PagesHaveThePapersSizeAndTheLayoutsCount) {
   std::filesystem::remove_all(dir);
 }
 
+// The text of a PDF as poppler's pdftotext extracts it (what a reader's search finds), or
+// nullopt when pdftotext (Debian's poppler-utils) is not installed.
+std::optional<std::string> pdf_text(const std::filesystem::path& pdf) {
+  if (std::system("command -v pdftotext > /dev/null 2>&1") != 0) return std::nullopt;
+  const std::filesystem::path txt = pdf.string() + ".txt";
+  const std::string cmd = "pdftotext -enc UTF-8 '" + pdf.string() + "' '" + txt.string() + "'";
+  if (std::system(cmd.c_str()) != 0) return std::string();
+  return read_all(txt);
+}
+
+int count_of(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(TemplatePdf, TextIsRealTextInAnEmbeddedFont) {
+  const auto dir = temp_dir();
+  const TemplateInput in = input_of_size(600.0);  // tiled: several pages per view
+  const auto path = dir / "t.pdf";
+  write_template_pdf(path.string(), in);
+  const std::string pdf = read_all(path);
+  // An embedded font program (TrueType or CFF) with a map back to Unicode: text, not outlines.
+  EXPECT_TRUE(pdf.find("/FontFile2") != std::string::npos ||
+              pdf.find("/FontFile3") != std::string::npos);
+  EXPECT_NE(pdf.find("/ToUnicode"), std::string::npos);
+  const std::optional<std::string> text = pdf_text(path);
+  if (!text) GTEST_SKIP() << "pdftotext (poppler-utils) is not installed";
+  int pages = 0;
+  for (TemplateView v : {TemplateView::kFront, TemplateView::kSide, TemplateView::kTop}) {
+    const TemplateLayout L = plan_template(in, v);
+    pages += L.num_pages();
+    for (int t = 0; t < L.num_pages(); ++t)
+      EXPECT_NE(text->find(L.page_label(t)), std::string::npos) << L.page_label(t);
+  }
+  // Every page has its scale bar's note; the labels are there as written.
+  EXPECT_EQ(count_of(*text, "this bar must measure 50 mm"), pages);
+  EXPECT_NE(text->find("test wire \xe2\x80\x94 front view, 1:1 in mm"), std::string::npos);
+  for (const char* label : {"START", "C1", "C2", "T1", "\xe2\x86\x92", "50"})
+    EXPECT_NE(text->find(label), std::string::npos) << label;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(TemplatePdf, FailureNamesThePathAndLeavesNoFile) {
   const std::string path = "/nonexistent_ws_dir/sub/template.pdf";
   try {
     write_template_pdf(path, input_of_size(100.0));
-    FAIL() << "expected ws::Error";
-  } catch (const Error& e) {
+    FAIL() << "expected ws::OutputError";
+  } catch (const OutputError& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(path));

@@ -148,8 +148,10 @@ TemplateLayout plan_template(const TemplateInput& input, TemplateView view,
                              const TemplateOptions& options = {});
 
 // One PDF with every page of the front, then the side, then the top view, each page of the
-// paper's size (1 mm = 72 / 25.4 pt). Made in memory and written atomically (core/files.h);
-// throws OutputError naming the path when cairo or the file system fails.
+// paper's size (1 mm = 72 / 25.4 pt). Its text is text, in an embedded subset of DejaVu Sans
+// (found through fontconfig), so it can be searched and copied. Made in memory and written
+// atomically (core/files.h); throws OutputError naming the path when cairo or the file system
+// fails.
 void write_template_pdf(const std::string& path, const TemplateInput& input,
                         const TemplateOptions& options = {});
 

@@ -24,7 +24,7 @@ namespace {
 using namespace template_detail;
 
 constexpr double kPtPerMm = 72.0 / 25.4;
-constexpr const char* kFontFamily = "sans-serif";
+constexpr const char* kFontFamily = "DejaVu Sans";
 
 // cairo, with user units of mm (the context is scaled by `scale` device units per mm).
 class CairoCanvas : public Canvas {
@@ -64,14 +64,18 @@ class CairoCanvas : public Canvas {
     double x = at.x();
     if (anchor == Anchor::kMiddle) x -= 0.5 * ext.x_advance;
     if (anchor == Anchor::kEnd) x -= ext.x_advance;
+    // The halo: the glyphs' outlines stroked in white (a path, not text).
     cairo_new_path(cr_);
     cairo_move_to(cr_, x, at.y());
     cairo_text_path(cr_, s.c_str());
     cairo_set_source_rgb(cr_, 1, 1, 1);
     cairo_set_line_width(cr_, 0.16 * size);
-    cairo_stroke_preserve(cr_);
+    cairo_stroke(cr_);
+    // The text itself, as text.
+    cairo_move_to(cr_, x, at.y());
     cairo_set_source_rgb(cr_, color.r, color.g, color.b);
-    cairo_fill(cr_);
+    cairo_show_text(cr_, s.c_str());
+    cairo_new_path(cr_);
   }
   void begin_clip(const Vec2& lo, const Vec2& hi) override {
     cairo_save(cr_);
