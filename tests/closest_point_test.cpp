@@ -6,7 +6,7 @@
 #include <thread>
 #include <vector>
 
-#include "support/mesh_checks.h"
+#include "support/shapes.h"
 #include "wiresculpt/core/error.h"
 
 namespace ws {

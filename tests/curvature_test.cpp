@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <numbers>
 
-#include "features_test_shapes.h"
+#include "support/shapes.h"
 
 namespace ws {
 namespace {
@@ -25,7 +25,7 @@ struct ErrorStats {
 
 TEST(Curvature, SphereIsUmbilicWithCurvatureOneOverRadius) {
   const double r = 2.5;
-  const TriMesh m = test::test_icosphere(5, r);  // 10242 vertices
+  const TriMesh m = shapes::icosphere(5, r);  // 10242 vertices
   const Curvature c = compute_curvature(m);
   ASSERT_EQ(c.num_vertices(), m.num_vertices());
   ErrorStats e1, e2;
@@ -53,7 +53,7 @@ TEST(Curvature, SphereIsUmbilicWithCurvatureOneOverRadius) {
 
 TEST(Curvature, CylinderHasCurvatureAroundAndZeroAlongTheAxis) {
   const double r = 0.5, len = 3.0;
-  const TriMesh m = test::test_cylinder(100, 100, r, len);  // 10100 vertices
+  const TriMesh m = test::alternating_cylinder(100, 100, r, len);  // 10100 vertices
   const Curvature c = compute_curvature(m);
   ErrorStats ek1, ek2, edir1, edir2;
   for (int i = 0; i < c.num_vertices(); ++i) {
@@ -76,7 +76,7 @@ TEST(Curvature, CylinderHasCurvatureAroundAndZeroAlongTheAxis) {
 
 TEST(Curvature, TorusMatchesThePerPointFormula) {
   const double R = 1.0, r = 0.4;
-  const TriMesh m = test::test_torus(200, 50, R, r);  // 10000 vertices
+  const TriMesh m = test::alternating_torus(200, 50, R, r);  // 10000 vertices
   const Curvature c = compute_curvature(m);
   ErrorStats e_outer, e_along, e_grad;
   for (int i = 0; i < c.num_vertices(); ++i) {
@@ -108,7 +108,7 @@ TEST(Curvature, TorusDerivativeMatchesTheDerivativeOfKAlong) {
   // s = r theta): d k_along / ds = -R sin t / (r (R + r cos t)^2). The derivative of k2 along
   // e1 is (D_e1 II)(e2, e2) = C(e1, e2, e2), the coefficient c.
   const double R = 1.0, r = 0.4;
-  const TriMesh m = test::test_torus(200, 50, R, r);
+  const TriMesh m = test::alternating_torus(200, 50, R, r);
   const Curvature c = compute_curvature(m);
   ErrorStats e;
   for (int i = 0; i < c.num_vertices(); ++i) {
@@ -137,7 +137,7 @@ TEST(Curvature, IrregularEllipsoidMatchesTheClosedForm) {
   //   K = 1 / (a^2 b^2 c^2 q^2),  H = (a^2 + b^2 + c^2 - |p|^2) / (2 a^2 b^2 c^2 q^(3/2)),
   //   k1,2 = H +- sqrt(H^2 - K).
   const double a = 1.5, b = 1.0, c = 0.7;
-  TriMesh m = test::test_icosphere(5, 1.0);  // 10242 vertices
+  TriMesh m = shapes::icosphere(5, 1.0);  // 10242 vertices
   const double h = mean_edge_length(m);
   std::uint64_t state = 7;  // a fixed LCG, so the mesh is the same on every standard library
   auto u = [&] {
@@ -174,7 +174,7 @@ TEST(Curvature, IrregularEllipsoidMatchesTheClosedForm) {
 
 TEST(Curvature, ConcaveSideHasNegativeCurvature) {
   // The same sphere with its faces flipped (normals inward): k1 = k2 = -1/r.
-  TriMesh m = test::test_icosphere(4, 1.0);
+  TriMesh m = shapes::icosphere(4, 1.0);
   m.F.col(1).swap(m.F.col(2));
   const Curvature c = compute_curvature(m);
   EXPECT_NEAR(c.k1.mean(), -1.0, 0.01);
@@ -182,12 +182,12 @@ TEST(Curvature, ConcaveSideHasNegativeCurvature) {
 }
 
 TEST(Curvature, FeatureSizeIsTheMeanEdgeLength) {
-  const TriMesh m = test::test_icosphere(3, 1.0);
+  const TriMesh m = shapes::icosphere(3, 1.0);
   const double lbar = mean_edge_length(m);  // EdgeTopology's count, summed in another order
   EXPECT_NEAR(feature_size(m), lbar, 1e-12 * lbar);
   EXPECT_NEAR(compute_curvature(m).feature_size, lbar, 1e-12 * lbar);
   // An open mesh: boundary edges count once.
-  const TriMesh tube = test::test_cylinder(12, 5, 1.0, 2.0);
+  const TriMesh tube = test::alternating_cylinder(12, 5, 1.0, 2.0);
   EXPECT_NEAR(feature_size(tube), mean_edge_length(tube), 1e-12);
 }
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "features_test_shapes.h"
+#include "support/shapes.h"
 #include "wiresculpt/core/error.h"
 
 namespace ws {
@@ -77,7 +77,7 @@ void check_polylines(const TriMesh& m, const FeatureLines& lines, const FeatureO
 
 TEST(FeatureLines, SphereHasOnlyTheContourOnItsCircleOfTangency) {
   const double r = 1.0;
-  const TriMesh m = test::test_icosphere(5, r);
+  const TriMesh m = shapes::icosphere(5, r);
   const Curvature c = compute_curvature(m);
   const FeatureOptions o = all_families();
   for (const char* name : {"front", "30,15", "top", "-120,-40"}) {
@@ -120,7 +120,7 @@ TEST(FeatureLines, SphereHasOnlyTheContourOnItsCircleOfTangency) {
 
 TEST(FeatureLines, CylinderFromTheSideHasTwoStraightContours) {
   const double r = 0.5, len = 3.0;
-  const TriMesh m = test::test_cylinder(96, 90, r, len);
+  const TriMesh m = test::alternating_cylinder(96, 90, r, len);
   const Curvature c = compute_curvature(m);
   FeatureOptions o;
   o.families = {FeatureFamily::kContours};
@@ -160,7 +160,7 @@ TEST(FeatureLines, CylinderFromTheSideHasTwoStraightContours) {
 
 TEST(FeatureLines, RoundedBoxHasRidgesAlongItsTwelveEdges) {
   const double h = 1.0, rho = 0.2;
-  const TriMesh m = test::test_rounded_box(40, h, rho);
+  const TriMesh m = test::rounded_box(40, h, rho);
   const Curvature c = compute_curvature(m);
   FeatureOptions o;
   o.families = {FeatureFamily::kRidges, FeatureFamily::kValleys};
@@ -228,7 +228,7 @@ TEST(FeatureLines, SharpCubeEdgesAreRidgesAndInsideOutValleys) {
   // A cube with sharp 90-degree edges (a CAD-like part): ridges cover its edges (the issue's
   // acceptance asks 70% of the sharp edges' length); turned inside out (faces flipped, the
   // edges become concave) the same edges are valleys and there are no ridges.
-  TriMesh m = test::test_rounded_box(40, 1.0, 1e-9);
+  TriMesh m = test::rounded_box(40, 1.0, 1e-9);
   FeatureOptions o;
   o.families = {FeatureFamily::kRidges, FeatureFamily::kValleys};
   for (bool inside_out : {false, true}) {
@@ -249,7 +249,7 @@ TEST(FeatureLines, SharpCubeEdgesAreRidgesAndInsideOutValleys) {
 
 TEST(FeatureLines, ConvexShapesHaveNoSuggestiveContours) {
   // kr > 0 everywhere on a convex surface: no zeros to keep, whatever the threshold.
-  const TriMesh m = test::test_ellipsoid(5, 1.5, 1.0, 0.6);
+  const TriMesh m = test::ellipsoid(5, 1.5, 1.0, 0.6);
   const Curvature c = compute_curvature(m);
   FeatureOptions o;
   o.families = {FeatureFamily::kSuggestive, FeatureFamily::kValleys};
@@ -280,7 +280,7 @@ TEST(FeatureLines, SuggestiveContoursAreMinimaOfNDotVAlongW) {
   // Checked on the torus with the analytic normal: at each kept point, n . v at +-delta along w
   // on the torus is not below its value at the point.
   const Torus torus{1.0, 0.4};
-  const TriMesh m = test::test_torus(200, 60, torus.R, torus.r);
+  const TriMesh m = test::alternating_torus(200, 60, torus.R, torus.r);
   const Curvature c = compute_curvature(m);
   FeatureOptions o;
   o.families = {FeatureFamily::kSuggestive};
@@ -312,7 +312,7 @@ TEST(FeatureLines, SuggestiveContoursAreMinimaOfNDotVAlongW) {
 }
 
 TEST(FeatureLines, LinesAreWellFormedOnATorusForEveryFamily) {
-  const TriMesh m = test::test_torus(160, 48, 1.0, 0.35);
+  const TriMesh m = test::alternating_torus(160, 48, 1.0, 0.35);
   const Curvature c = compute_curvature(m);
   const FeatureOptions o = all_families();
   const std::vector<View> views{make_view(parse_view("20,30"), m.V),
@@ -348,7 +348,7 @@ TEST(FeatureLines, LinesAreWellFormedOnATorusForEveryFamily) {
 }
 
 TEST(FeatureLines, ShortFragmentsAreDropped) {
-  const TriMesh m = test::test_torus(160, 48, 1.0, 0.35);
+  const TriMesh m = test::alternating_torus(160, 48, 1.0, 0.35);
   const Curvature c = compute_curvature(m);
   const View view = make_view(parse_view("20,30"), m.V);
   FeatureOptions o;
@@ -386,7 +386,7 @@ TEST(FeatureOptions, FamiliesParse) {
 }
 
 TEST(FeatureOptions, NegativeThresholdsAreRefusedByName) {
-  const TriMesh m = test::test_icosphere(2, 1.0);
+  const TriMesh m = shapes::icosphere(2, 1.0);
   const Curvature c = compute_curvature(m);
   const std::vector<View> views{make_view(parse_view("front"), m.V)};
   struct Case {

@@ -9,6 +9,7 @@
 
 #include "support/mesh_checks.h"
 #include "support/models.h"
+#include "support/shapes.h"
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/mesh/io.h"
 #include "wiresculpt/mesh/repair.h"
