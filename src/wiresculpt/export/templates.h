@@ -1,4 +1,4 @@
-// Printable 1:1 templates of the wire (METHOD.md §10; issue 5): its front, side and top
+// Printable 1:1 templates of the wire (METHOD.md §10): its front, side and top
 // orthographic projections at true size, to bend the wire over. Each drawing shows the curve,
 // its start ("START"), direction arrows, ticks every `tick_mm` of wire length with labels every
 // `label_mm`, the contacts (circles "C1", "C2", ...) and tight spots ("T1", ...), and, on every
@@ -148,8 +148,10 @@ TemplateLayout plan_template(const TemplateInput& input, TemplateView view,
                              const TemplateOptions& options = {});
 
 // One PDF with every page of the front, then the side, then the top view, each page of the
-// paper's size (1 mm = 72 / 25.4 pt). Written to a temporary file beside `path` and renamed into
-// place; throws ws::Error naming the path when cairo or the file system fails.
+// paper's size (1 mm = 72 / 25.4 pt). Its text is text, in an embedded subset of DejaVu Sans
+// (found through fontconfig), so it can be searched and copied. Made in memory and written
+// atomically (core/files.h); throws OutputError naming the path when cairo or the file system
+// fails.
 void write_template_pdf(const std::string& path, const TemplateInput& input,
                         const TemplateOptions& options = {});
 
@@ -163,7 +165,7 @@ void write_template_svg(const std::string& path, const TemplateInput& input, Tem
 
 // A picture of one page of a view (0-based page, row by row) as PNG, at `pixels_per_mm`, for
 // documentation and for looking at the pages without a PDF viewer. Throws OptionError for a page
-// out of range, ws::Error when writing fails.
+// out of range, OutputError when writing fails.
 void write_template_page_png(const std::string& path, const TemplateInput& input, TemplateView view,
                              int page, const TemplateOptions& options = {},
                              double pixels_per_mm = 4.0);
