@@ -17,9 +17,7 @@ namespace {
 
 // Quick options: a coarse working mesh and a narrow beam (the session's behaviour, not the
 // wires' quality, is what these tests look at).
-nlohmann::json quick() {
-  return {{"resolution", 80}, {"M", 4}, {"K", 3}, {"max-sites", 8}};
-}
+nlohmann::json quick() { return {{"resolution", 80}, {"M", 4}, {"K", 3}, {"max-sites", 8}}; }
 
 Session& spot_session() {
   static Session* s = [] {
@@ -72,7 +70,8 @@ TEST(Session, SetMarksOnlyDownstreamStagesStale) {
   EXPECT_EQ(stage_list(s.set({{"a", 1.5}})), "attraction,search,ranking,splines");
   EXPECT_EQ(stage_list(s.set({{"a-star", 1.5}})), "search,ranking,splines");
   EXPECT_EQ(stage_list(s.set({{"K", 4}})), "search,ranking,splines");
-  EXPECT_EQ(stage_list(s.set({{"view", {"left"}}})), "feature lines,attraction,search,ranking,splines");
+  EXPECT_EQ(stage_list(s.set({{"view", {"left"}}})),
+            "feature lines,attraction,search,ranking,splines");
   EXPECT_EQ(stage_list(s.set({{"proximity", 0.1}})), "landmarks,search,ranking,splines");
   EXPECT_EQ(s.set({{"resolution", 90}}).count(), static_cast<std::size_t>(kNumStages));
   EXPECT_TRUE(s.set({{"lambda", 2.0}}).none()) << "setting a value it already has changes nothing";

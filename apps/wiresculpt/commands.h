@@ -14,5 +14,6 @@ Command register_geodesic(CLI::App& app);
 Command register_features(CLI::App& app);
 Command register_generate(CLI::App& app);
 Command register_fabricate(CLI::App& app);
+Command register_serve(CLI::App& app);
 
 }  // namespace ws::cli

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   commands["features"] = ws::cli::register_features(app);
   commands["generate"] = ws::cli::register_generate(app);
   commands["fabricate"] = ws::cli::register_fabricate(app);
+  commands["serve"] = ws::cli::register_serve(app);
 
   try {
     app.parse(argc, argv);

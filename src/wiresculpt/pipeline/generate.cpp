@@ -158,32 +158,46 @@ SearchStage run_search_stage(const Model& model, const HeatGeodesics& heat,
 std::vector<WireEnergy> rank_wires(const std::vector<WirePath>& wires,
                                    const Eigen::VectorXd& feature_field,
                                    const Eigen::VectorXd& mass, double lbar,
-                                   const RankOptions& options) {
+                                   const RankOptions& options, int threads) {
   std::vector<WireEnergy> e(wires.size());
-  for (std::size_t i = 0; i < wires.size(); ++i)
+  parallel_for(static_cast<int>(wires.size()), threads, [&](int i) {
     e[i] = wire_energy(wires[i].distance, wires[i].piece_distances, feature_field, mass, lbar,
                        options);
+  });
   return e;
 }
 
-std::vector<WireFit> fit_wires(const std::vector<WirePath>& wires, const TriMesh& mesh,
-                               const FitOptions& options, double lbar, int threads,
-                               const Progress& progress) {
+FittedWires fit_wires(const std::vector<WirePath>& wires, const FeatureStage& fs,
+                      const TriMesh& mesh, const FitOptions& options, double lbar, int threads,
+                      const Progress& progress) {
   FitOptions fit = options;
   fit.mean_edge_length = lbar;
-  std::vector<WireFit> out(wires.size());
+  const int n = static_cast<int>(wires.size());
+  FittedWires out;
+  out.fits.resize(n);
   progress.report("spline", 0.0);
-  parallel_for(static_cast<int>(wires.size()), threads, [&](int i) {
+  parallel_for(n, threads, [&](int i) {
     const std::vector<int>& v = wires[i].vertices;
-    const int n = static_cast<int>(v.size()) - (v.size() > 1 && v.front() == v.back() ? 1 : 0);
-    WireFit& f = out[i];
-    f.path_points.resize(n, 3);
-    for (int k = 0; k < n; ++k) f.path_points.row(k) = mesh.V.row(v[k]);
+    const int m = static_cast<int>(v.size()) - (v.size() > 1 && v.front() == v.back() ? 1 : 0);
+    WireFit& f = out.fits[i];
+    f.path_points.resize(m, 3);
+    for (int k = 0; k < m; ++k) f.path_points.row(k) = mesh.V.row(v[k]);
     f.fit = fit_closed_bspline(f.path_points, fit);
     f.samples = f.fit.spline.sample_by_arc_length(0.5 * lbar);
+    f.metrics = measure_wire(wires[i], f, fs, mesh, lbar);
   });
-  progress.report("spline", 1.0);
   progress.check_cancel();
+  const double radius = 2.0 * lbar;
+  std::vector<PointGrid> grids;
+  grids.reserve(n);
+  for (const WireFit& f : out.fits) grids.emplace_back(f.samples, radius);
+  out.likeness = Eigen::MatrixXd::Identity(n, n);
+  parallel_for(n, threads, [&](int i) {
+    for (int j = 0; j < n; ++j)
+      if (j != i) out.likeness(i, j) = share_near(out.fits[i].samples, grids[j], radius);
+  });
+  out.likeness = out.likeness.cwiseMin(out.likeness.transpose()).eval();
+  progress.report("spline", 1.0);
   return out;
 }
 
@@ -212,8 +226,7 @@ CandidateMetrics measure_wire(const WirePath& path, const WireFit& f, const Feat
 
 std::vector<Candidate> select_candidates(const std::vector<WirePath>& wires,
                                          const std::vector<WireEnergy>& energies,
-                                         const std::vector<WireFit>& fits, const FeatureStage& fs,
-                                         const TriMesh& mesh, double lbar,
+                                         const FittedWires& fitted,
                                          const GenerateOptions& options) {
   // Rank order: smallest E first, ties by length.
   std::vector<int> order(wires.size());
@@ -224,31 +237,24 @@ std::vector<Candidate> select_candidates(const std::vector<WirePath>& wires,
   });
   // Near-duplicates collapse (best E kept) and the list is cut to N.
   const int wanted = options.candidates > 0 ? options.candidates : options.search.beam_width;
-  const double radius = 2.0 * lbar;
   std::vector<int> kept;
-  std::vector<PointGrid> grids;
   for (std::size_t r = 0; r < order.size() && static_cast<int>(kept.size()) < wanted; ++r) {
     const int i = order[r];
-    PointGrid gi(fits[i].samples, radius);
-    bool duplicate = false;
-    for (std::size_t k = 0; k < kept.size() && !duplicate; ++k) {
-      const double share = std::min(share_near(fits[i].samples, grids[k], radius),
-                                    share_near(fits[kept[k]].samples, gi, radius));
-      duplicate = share > options.duplicate_threshold;
-    }
-    if (duplicate) continue;
-    kept.push_back(i);
-    grids.push_back(std::move(gi));
+    const bool duplicate = std::any_of(kept.begin(), kept.end(), [&](int k) {
+      return fitted.likeness(i, k) > options.duplicate_threshold;
+    });
+    if (!duplicate) kept.push_back(i);
   }
   std::vector<Candidate> out;
   for (int i : kept) {
+    const WireFit& f = fitted.fits[i];
     Candidate c;
     c.path = wires[i];
     c.energy = energies[i];
-    c.fit = fits[i].fit;
-    c.path_points = fits[i].path_points;
-    c.samples = fits[i].samples;
-    c.metrics = measure_wire(c.path, fits[i], fs, mesh, lbar);
+    c.fit = f.fit;
+    c.path_points = f.path_points;
+    c.samples = f.samples;
+    c.metrics = f.metrics;
     out.push_back(std::move(c));
   }
   return out;
@@ -288,9 +294,9 @@ GenerateResult generate_candidates(const Model& model, const HeatGeodesics& heat
     progress.report("rank", 1.0);
   });
   timed("spline", [&] {
-    const std::vector<WireFit> fits =
-        fit_wires(search.wires, mesh, options.fit, lbar, options.search.threads, progress);
-    result.candidates = select_candidates(search.wires, energies, fits, fs, mesh, lbar, options);
+    const FittedWires fitted =
+        fit_wires(search.wires, fs, mesh, options.fit, lbar, options.search.threads, progress);
+    result.candidates = select_candidates(search.wires, energies, fitted, options);
   });
   return result;
 }

@@ -102,26 +102,32 @@ SearchStage run_search_stage(const Model& model, const HeatGeodesics& heat,
 std::vector<WireEnergy> rank_wires(const std::vector<WirePath>& wires,
                                    const Eigen::VectorXd& feature_field,
                                    const Eigen::VectorXd& mass, double mean_edge_length,
-                                   const RankOptions& options);
+                                   const RankOptions& options, int threads = 0);
 
-// The closed spline of each wire (in parallel), with the path's points and the spline's samples
-// every l̄ / 2. Progress stage "spline".
+// The closed spline of each wire (in parallel), with the path's points, the spline's samples
+// every l̄ / 2 and its metrics; and how alike every two wires are (the near-duplicate test of
+// select_candidates), so that a new ranking needs none of it again. Progress stage "spline".
 struct WireFit {
   FitResult fit;
   Eigen::MatrixX3d path_points;  // the path's vertex positions (closing point not repeated)
   Eigen::MatrixX3d samples;
+  CandidateMetrics metrics;
 };
-std::vector<WireFit> fit_wires(const std::vector<WirePath>& wires, const TriMesh& mesh,
-                               const FitOptions& options, double mean_edge_length, int threads,
-                               const Progress& progress = {});
+struct FittedWires {
+  std::vector<WireFit> fits;
+  // likeness(i, j): the smaller of the shares of wire i's samples within 2 l̄ of wire j's and of
+  // j's within 2 l̄ of i's (symmetric; 1 on the diagonal).
+  Eigen::MatrixXd likeness;
+};
+FittedWires fit_wires(const std::vector<WirePath>& wires, const FeatureStage& features,
+                      const TriMesh& mesh, const FitOptions& options, double mean_edge_length,
+                      int threads, const Progress& progress = {});
 
 // The candidates: wires in order of E (ties by length), near-duplicates collapsed (the better
-// kept), cut to `options.candidates` (0: M), each with its metrics.
+// kept), cut to `options.candidates` (0: M).
 std::vector<Candidate> select_candidates(const std::vector<WirePath>& wires,
                                          const std::vector<WireEnergy>& energies,
-                                         const std::vector<WireFit>& fits,
-                                         const FeatureStage& features, const TriMesh& mesh,
-                                         double mean_edge_length, const GenerateOptions& options);
+                                         const FittedWires& fitted, const GenerateOptions& options);
 
 // The metrics of one wire (its path, site order and spline), as candidates carry them.
 CandidateMetrics measure_wire(const WirePath& path, const WireFit& fit,

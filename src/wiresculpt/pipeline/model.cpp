@@ -22,23 +22,18 @@ SurfacePoint corner_point(const TriMesh& mesh, int vertex, const std::vector<int
 
 }  // namespace
 
-Model load_model(const std::filesystem::path& file, const ModelOptions& options,
-                 const Progress& progress) {
-  Model model;
-  model.file = file;
-  progress.report("read", 0.0);
-  model.input = read_mesh(file, options.read, progress);
-  progress.report("read", 1.0);
-  progress.check_cancel();
+namespace {
 
+// Repair, working mesh and the input -> working map of a model whose input is read.
+void build_model(Model& model, const ModelOptions& options, const Progress& progress) {
+  const std::string name = model.file.string();
   progress.report("repair", 0.0);
-  model.repaired = repair_mesh(model.input.mesh, file.string(), options.repair, progress);
+  model.repaired = repair_mesh(model.input.mesh, name, options.repair, progress);
   progress.report("repair", 1.0);
   progress.check_cancel();
 
   model.working = make_working_mesh(model.repaired.mesh, options.working, progress);
   progress.check_cancel();
-
   const int n_input = model.input.mesh.num_vertices();
   model.input_on_working.assign(n_input, std::nullopt);
   if (!model.working.remeshed) {
@@ -65,6 +60,44 @@ Model load_model(const std::filesystem::path& file, const ModelOptions& options,
   } else {
     model.input_on_working.clear();  // not mapped: transfer_to_input refuses
   }
+}
+
+void check_mesh(const TriMesh& mesh, const std::string& name, const ReadOptions& options) {
+  if (mesh.num_faces() == 0) throw InputError(name, "the mesh has no triangles");
+  if (static_cast<std::size_t>(mesh.num_faces()) > options.max_faces)
+    throw InputError(name, "the mesh has " + std::to_string(mesh.num_faces()) +
+                               " triangles, more than max-faces (" +
+                               std::to_string(options.max_faces) + ")");
+  if (!mesh.V.allFinite()) throw InputError(name, "a vertex coordinate is not finite");
+  if (mesh.F.size() > 0 && (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= mesh.num_vertices()))
+    throw InputError(name,
+                     "a triangle refers to a vertex that does not exist (indices must be "
+                     "0 to " +
+                         std::to_string(mesh.num_vertices() - 1) + ")");
+}
+
+}  // namespace
+
+Model load_model(const std::filesystem::path& file, const ModelOptions& options,
+                 const Progress& progress) {
+  Model model;
+  model.file = file;
+  progress.report("read", 0.0);
+  model.input = read_mesh(file, options.read, progress);
+  progress.report("read", 1.0);
+  progress.check_cancel();
+  build_model(model, options, progress);
+  return model;
+}
+
+Model load_model(const TriMesh& mesh, const std::string& name, const ModelOptions& options,
+                 const Progress& progress) {
+  check_mesh(mesh, name, options.read);
+  Model model;
+  model.file = name;
+  model.input.mesh = mesh;
+  model.input.polygons_read = static_cast<std::size_t>(mesh.num_faces());
+  build_model(model, options, progress);
   return model;
 }
 

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "wiresculpt/core/progress.h"
@@ -39,6 +40,12 @@ struct Model {
 // Reads, repairs and builds the working mesh. Throws InputError for unusable input, OptionError
 // for invalid options, Cancelled when progress.cancel is set.
 Model load_model(const std::filesystem::path& file, const ModelOptions& options = {},
+                 const Progress& progress = {});
+
+// The same for a mesh given in memory (a host application's mesh: Blender's, Maya's), named
+// `name` in messages. Its vertices and triangles are checked as a reader checks a file's
+// (finite coordinates, indices in range, at least one triangle, at most read.max_faces).
+Model load_model(const TriMesh& mesh, const std::string& name, const ModelOptions& options = {},
                  const Progress& progress = {});
 
 // Values on the working mesh's vertices, interpolated at each input vertex; NaN where repair

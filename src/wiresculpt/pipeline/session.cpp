@@ -15,7 +15,8 @@ namespace ws {
 // One consistent set of stage results. Immutable once committed: an update copies it (the
 // pointers), replaces what it re-runs and commits the copy.
 struct Session::State {
-  std::filesystem::path file;
+  std::filesystem::path file;                // the model file, or the name of a mesh in memory
+  std::shared_ptr<const TriMesh> in_memory;  // the mesh given in memory, if any
   GenerateParams params;
   StageSet stale = StageSet().set();
   // kModel
@@ -32,7 +33,7 @@ struct Session::State {
   std::shared_ptr<const SearchStage> search;
   std::shared_ptr<const Eigen::VectorXd> feature_field;
   std::shared_ptr<const std::vector<WireEnergy>> energies;
-  std::shared_ptr<const std::vector<WireFit>> fits;
+  std::shared_ptr<const FittedWires> fits;
   std::shared_ptr<const std::vector<Candidate>> candidates;
   std::vector<std::vector<int>> locks;  // locked runs every regenerated wire keeps
   std::vector<StageTiming> timings;
@@ -126,6 +127,13 @@ void Session::open(const std::filesystem::path& model, const GenerateParams& par
   *history_ = {};
 }
 
+void Session::open(const TriMesh& mesh, const std::string& name, const GenerateParams& params) {
+  open(std::filesystem::path(name), params);
+  auto next = std::make_shared<State>(*state_);
+  next->in_memory = std::make_shared<const TriMesh>(mesh);
+  state_ = std::move(next);
+}
+
 void Session::set_threads(int threads) {
   if (threads < 0)
     throw OptionError("threads", "threads must be >= 0, got " + std::to_string(threads));
@@ -172,7 +180,9 @@ void Session::update(const Progress& progress, Stage last) {
     timed(Stage::kModel, [&] {
       ModelOptions mo = s.params.model;
       mo.map_input_vertices = false;
-      auto model = std::make_shared<Model>(load_model(s.file, mo, progress));
+      auto model = std::make_shared<Model>(
+          s.in_memory ? load_model(*s.in_memory, s.file.string(), mo, progress)
+                      : load_model(s.file, mo, progress));
       s.graph = std::make_shared<SurfaceGraph>(model->working.mesh);
       s.closest = std::make_shared<ClosestPointQuery>(model->working.mesh);
       s.mass = std::make_shared<Eigen::VectorXd>(lumped_mass_diagonal(model->working.mesh));
@@ -233,33 +243,34 @@ void Session::update(const Progress& progress, Stage last) {
       s.feature_field = std::make_shared<Eigen::VectorXd>(
           feature_field(s.features->distance_to_features, lbar, g.rank));
       s.energies = std::make_shared<std::vector<WireEnergy>>(
-          rank_wires(s.search->wires, *s.feature_field, *s.mass, lbar, g.rank));
+          rank_wires(s.search->wires, *s.feature_field, *s.mass, lbar, g.rank, g.search.threads));
     });
   if (fitted)
     timed(Stage::kSplines, [&] {
-      s.fits = std::make_shared<std::vector<WireFit>>(
-          fit_wires(s.search->wires, *mesh, g.fit, lbar, g.search.threads, progress));
+      s.fits = std::make_shared<FittedWires>(
+          fit_wires(s.search->wires, *s.features, *mesh, g.fit, lbar, g.search.threads, progress));
     });
   if (ranked || fitted)
     s.candidates = std::make_shared<std::vector<Candidate>>(
-        select_candidates(s.search->wires, *s.energies, *s.fits, *s.features, *mesh, lbar, g));
+        select_candidates(s.search->wires, *s.energies, *s.fits, g));
   state_ = std::move(next);
   if (searched || ranked || fitted) *history_ = {};  // the candidates changed: a new start
 }
 
 const Model& Session::model() const {
-  if (!state_->model) throw Error("session: the model has not been loaded (update first)");
+  if (!state_->model) throw OptionError("model", "no model is loaded (open one first)");
   return *state_->model;
 }
 
 const FeatureStage& Session::features() const {
-  if (!state_->features) throw Error("session: the features have not been computed (update first)");
+  if (!state_->features)
+    throw OptionError("features", "the features have not been computed yet (generate first)");
   return *state_->features;
 }
 
 const std::vector<Candidate>& Session::candidates() const {
   if (!state_->candidates || state_->stale.test(static_cast<int>(Stage::kRanking)))
-    throw Error("session: there are no current candidates (generate first)");
+    throw OptionError("candidates", "there are no current candidates (generate first)");
   return *state_->candidates;
 }
 

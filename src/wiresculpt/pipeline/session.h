@@ -77,6 +77,8 @@ class Session {
   // until update(). Throws OptionError for bad options.
   void open(const std::filesystem::path& model, const nlohmann::json& options = {});
   void open(const std::filesystem::path& model, const GenerateParams& params);
+  // A mesh given in memory (a host application's), called `name` in messages and files.
+  void open(const TriMesh& mesh, const std::string& name, const GenerateParams& params);
   // Worker threads of the search and the splines (0: all cores). Results do not depend on it, so
   // it is not a parameter and makes nothing stale.
   void set_threads(int threads);
