@@ -1,4 +1,4 @@
-# One libFuzzer target per reader (clang only). The fuzzers link a library of just the readers
+# One libFuzzer target per reader, and one for the JSON-RPC request parser (clang only). The fuzzers link a library of just the readers
 # and what they use, instrumented for coverage, so `make fuzz` does not compile the rest of the
 # project (CGAL's headers in particular) a second time.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -7,11 +7,12 @@ endif()
 set(WS_SRC ${PROJECT_SOURCE_DIR}/src/wiresculpt)
 file(GLOB WS_IO_SOURCES CONFIGURE_DEPENDS ${WS_SRC}/mesh/io*.cpp)
 add_library(ws_io_fuzz STATIC ${WS_IO_SOURCES} ${WS_SRC}/mesh/tri_mesh.cpp
-                              ${WS_SRC}/core/error.cpp ${WS_SRC}/core/progress.cpp)
+                              ${WS_SRC}/core/error.cpp ${WS_SRC}/core/progress.cpp
+                              ${WS_SRC}/core/files.cpp ${WS_SRC}/pipeline/rpc_message.cpp)
 target_include_directories(ws_io_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(ws_io_fuzz PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
-target_link_libraries(ws_io_fuzz PUBLIC Eigen3::Eigen
-  PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+target_link_libraries(ws_io_fuzz PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 
 file(GLOB WS_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
 foreach(src ${WS_FUZZ_SOURCES})

@@ -13,6 +13,7 @@ PACKAGES=(
   libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev fonts-dejavu-core     # printable templates (their text is set in DejaVu Sans)
+  python3-pytest python3-jsonschema   # tests of `serve` over pipes and of the Python engine client
   poppler-utils                       # pdftotext: the test that the templates' text is searchable
   locales                             # localedef's charmaps: the test of numbers under a comma locale
   python3 time                        # make bench: timing whole processes and writing the report

@@ -16,3 +16,17 @@ target_link_libraries(wiresculpt_tests PRIVATE ws_test_support wiresculpt GTest:
   nlohmann_json::nlohmann_json)
 add_dependencies(wiresculpt_tests wiresculpt_cli)
 gtest_discover_tests(wiresculpt_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Python tests (pytest, Debian's python3-pytest and python3-jsonschema): `wiresculpt serve` driven
+# as a process over pipes, and the Python engine client the Blender and Maya front ends ship.
+# Debian's own interpreter is used, so that its packages are found whatever else is on PATH.
+find_program(WS_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(WS_SYSTEM_PYTHON)
+  add_test(NAME Python.ServeProtocol
+           COMMAND ${WS_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python/test_serve_protocol.py)
+  set_tests_properties(Python.ServeProtocol PROPERTIES
+    ENVIRONMENT "WIRESCULPT_BIN=$<TARGET_FILE:wiresculpt_cli>" TIMEOUT 900)
+else()
+  message(WARNING "no /usr/bin/python3: the Python tests are not run (scripts/install-deps.sh)")
+endif()

@@ -170,9 +170,12 @@ nlohmann::json edited_result(const Session& s) {
           {"can_redo", s.can_redo()}};
 }
 
-nlohmann::json open_model(Session& s, const nlohmann::json& p, const Progress& progress) {
+// Opens in a new session and keeps it only when the model could be loaded, so that a failed open
+// leaves the session as it was.
+nlohmann::json open_model(Session& session, const nlohmann::json& p, const Progress& progress) {
   GenerateParams params;
   set_params(params, object_field(p, "options"));
+  Session s;
   if (p.contains("mesh")) {
     const nlohmann::json& m = object_field(p, "mesh");
     TriMesh mesh;
@@ -182,8 +185,10 @@ nlohmann::json open_model(Session& s, const nlohmann::json& p, const Progress& p
   } else {
     s.open(std::filesystem::path(text_field(p, "model")), params);
   }
+  s.set_threads(session.params().generate.search.threads);
   s.update(progress, Stage::kGeodesics);
-  return model_summary(s);
+  session = std::move(s);
+  return model_summary(session);
 }
 
 nlohmann::json fabricate(Session& s, const nlohmann::json& p, const Progress& progress) {
@@ -311,51 +316,6 @@ const std::map<std::string, Method, std::less<>>& methods() {
 }
 
 }  // namespace
-
-bool parse_rpc_request(std::string_view line, RpcRequest& r, nlohmann::json& error) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(line.begin(), line.end());
-  } catch (const nlohmann::json::parse_error& e) {
-    error = rpc_error(nullptr, kRpcParseError, std::string("parse error: ") + e.what());
-    return false;
-  }
-  const nlohmann::json id = j.is_object() && j.contains("id") ? j["id"] : nlohmann::json(nullptr);
-  auto invalid = [&](const std::string& why) {
-    const bool id_ok = id.is_null() || id.is_number() || id.is_string();
-    error = rpc_error(id_ok ? id : nlohmann::json(nullptr), kRpcInvalidRequest,
-                      "invalid request: " + why);
-    return false;
-  };
-  if (!j.is_object()) return invalid("a request is a JSON object");
-  if (j.value("jsonrpc", nlohmann::json()) != "2.0") return invalid("\"jsonrpc\" must be \"2.0\"");
-  if (!j.contains("method") || !j["method"].is_string())
-    return invalid("\"method\" must be a string");
-  if (j.contains("id") && !(id.is_null() || id.is_number() || id.is_string()))
-    return invalid("\"id\" must be a number, a string or null");
-  if (j.contains("params") && !j["params"].is_object() && !j["params"].is_array())
-    return invalid("\"params\" must be an object");
-  r.notification = !j.contains("id");
-  r.id = id;
-  r.method = j["method"].get<std::string>();
-  r.params = j.contains("params") ? j["params"] : nlohmann::json::object();
-  return true;
-}
-
-nlohmann::json rpc_result(const nlohmann::json& id, nlohmann::json result) {
-  return {{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}};
-}
-
-nlohmann::json rpc_error(const nlohmann::json& id, int code, const std::string& message,
-                         nlohmann::json data) {
-  nlohmann::json e{{"code", code}, {"message", message}};
-  if (!data.is_null()) e["data"] = std::move(data);
-  return {{"jsonrpc", "2.0"}, {"id", id}, {"error", std::move(e)}};
-}
-
-nlohmann::json rpc_notification(const std::string& method, nlohmann::json params) {
-  return {{"jsonrpc", "2.0"}, {"method", method}, {"params", std::move(params)}};
-}
 
 RpcHandler::RpcHandler(Session& session) : session_(session) {}
 

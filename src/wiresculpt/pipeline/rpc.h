@@ -17,36 +17,10 @@
 #include <string_view>
 
 #include "wiresculpt/core/progress.h"
+#include "wiresculpt/pipeline/rpc_message.h"
 #include "wiresculpt/pipeline/session.h"
 
 namespace ws {
-
-enum RpcErrorCode : int {
-  kRpcParseError = -32700,
-  kRpcInvalidRequest = -32600,
-  kRpcMethodNotFound = -32601,
-  kRpcInvalidParams = -32602,
-  kRpcInputError = 2,
-  kRpcCancelled = 130,
-  kRpcInternalError = 1,
-};
-
-struct RpcRequest {
-  nlohmann::json id;          // number, string or null; absent for a notification
-  bool notification = false;  // no id: no response is sent
-  std::string method;
-  nlohmann::json params = nlohmann::json::object();
-};
-
-// Parses one line. Returns true and fills `request`, or false and fills `error_response` with the
-// response to send (-32700 for text that is not JSON, -32600 for JSON that is not a request).
-bool parse_rpc_request(std::string_view line, RpcRequest& request, nlohmann::json& error_response);
-
-nlohmann::json rpc_result(const nlohmann::json& id, nlohmann::json result);
-nlohmann::json rpc_error(const nlohmann::json& id, int code, const std::string& message,
-                         nlohmann::json data = nullptr);
-// A notification from the server: {"jsonrpc": "2.0", "method": ..., "params": ...}.
-nlohmann::json rpc_notification(const std::string& method, nlohmann::json params);
 
 // The methods (every one but `cancel`, which the process answers itself while a request runs).
 class RpcHandler {

@@ -111,6 +111,8 @@ std::vector<Landmark> free_sites(const LandmarkSet& set,
 
 Session::Session() : state_(std::make_shared<State>()), history_(std::make_unique<History>()) {}
 Session::~Session() = default;
+Session::Session(Session&&) noexcept = default;
+Session& Session::operator=(Session&&) noexcept = default;
 
 void Session::open(const std::filesystem::path& model, const nlohmann::json& options) {
   GenerateParams params;

@@ -72,6 +72,8 @@ class Session {
   ~Session();
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
+  Session(Session&&) noexcept;
+  Session& operator=(Session&&) noexcept;
 
   // Chooses the model file and the options (params keys; defaults for the rest). Nothing is read
   // until update(). Throws OptionError for bad options.
