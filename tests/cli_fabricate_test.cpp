@@ -97,9 +97,13 @@ Eigen::MatrixX3d obj_polyline(const std::filesystem::path& obj) {
       Vec3 p;
       s >> p.x() >> p.y() >> p.z();
       v.push_back(p);
-    } else if (tag == "l") {
+    } else if (tag == "l") {  // segments chained: a shared end point is listed once
       int i;
-      while (s >> i) l.push_back(i - 1);
+      bool first = true;
+      while (s >> i) {
+        if (!(first && !l.empty() && l.back() == i - 1)) l.push_back(i - 1);
+        first = false;
+      }
     }
   }
   Eigen::MatrixX3d out(static_cast<Eigen::Index>(l.size()), 3);

@@ -108,8 +108,12 @@ ObjCurve parse_obj(const std::string& text) {
     } else if (w[0] == "parm") {
       EXPECT_EQ(w[1], "u");
       for (std::size_t i = 2; i < w.size(); ++i) o.parm.push_back(parse_double(w[i]));
-    } else if (w[0] == "l") {
-      for (std::size_t i = 1; i < w.size(); ++i) o.l.push_back(std::stoi(w[i]));
+    } else if (w[0] == "l") {  // segments chained: a shared end point is listed once
+      for (std::size_t i = 1; i < w.size(); ++i) {
+        const int index = std::stoi(w[i]);
+        if (i == 1 && !o.l.empty() && o.l.back() == index) continue;
+        o.l.push_back(index);
+      }
     } else if (w[0] == "end") {
       o.ended = true;
     } else if (w[0] == "g") {

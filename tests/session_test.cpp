@@ -271,5 +271,70 @@ TEST(SessionEdit, SaveWritesWhatGenerateWritesAndTheEditedCandidate) {
   std::filesystem::remove_all(b);
 }
 
+// A vertex of the surface 3 to 6 l̄ away from the edited wire, near a point a share `at` along it.
+int vertex_beside_the_wire(const Session& s, double at) {
+  const TriMesh& mesh = s.model().working.mesh;
+  const double lbar = s.mean_edge_length();
+  const Eigen::MatrixX3d& pts = s.edited().candidate.path_points;
+  const Vec3 on = pts.row(static_cast<int>(at * (pts.rows() - 1))).transpose();
+  int best = -1;
+  double best_d = INFINITY;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    const double to_point = (mesh.vertex(v) - on).norm();
+    if (to_point > 10 * lbar || to_point > best_d) continue;
+    const double d = distance_to_points(pts, mesh.vertex(v));
+    if (d > 3 * lbar && d < 6 * lbar) best = v, best_d = to_point;
+  }
+  return best;
+}
+
+// Every shared model: drag, add and remove a site, undo and redo, with the invariants of each.
+class SessionSharedModel : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SessionSharedModel, EditsKeepOneClosedWireAndUndoExactly) {
+  WS_REQUIRE_SHARED_MODEL(file, GetParam());
+  Session s;
+  s.open(file, quick());
+  s.update();
+  s.select(1);
+  const nlohmann::json original = candidate_json(s.edited().candidate, 1);
+  const EditableWire before = s.edited().wire;
+  const int v = vertex_beside_the_wire(s, 0.4);
+  ASSERT_GE(v, 0) << "no vertex beside the wire";
+  const Vec3 point = s.model().working.mesh.vertex(v);
+  s.drag(point);
+  expect_closed_surface_wire(s);
+  const double lbar = s.mean_edge_length();
+  EXPECT_LE(distance_to_points(s.edited().candidate.path_points, point), 0.5 * lbar);
+  EXPECT_LE(distance_to_samples(s.edited().candidate.samples, point), 0.5 * lbar);
+  int untouched = 0;
+  for (const WirePiece& p : s.edited().wire.pieces)
+    for (const WirePiece& q : before.pieces) untouched += p.vertices == q.vertices;
+  EXPECT_EQ(untouched, before.num_pieces() - 1);
+  const nlohmann::json dragged = candidate_json(s.edited().candidate, 1);
+  s.undo();
+  EXPECT_EQ(candidate_json(s.edited().candidate, 1), original);
+  s.redo();
+  EXPECT_EQ(candidate_json(s.edited().candidate, 1), dragged);
+  const int w = vertex_beside_the_wire(s, 0.8);
+  ASSERT_GE(w, 0);
+  s.add_site(s.model().working.mesh.vertex(w));
+  expect_closed_surface_wire(s);
+  s.remove_site(static_cast<int>(s.edited().wire.sites.size()) - 1);
+  expect_closed_surface_wire(s);
+  s.undo();
+  s.undo();
+  s.undo();
+  EXPECT_EQ(candidate_json(s.edited().candidate, 1), original);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, SessionSharedModel,
+                         ::testing::Values("spot_2930v.obj", "spot_low_829v.obj",
+                                           "bunny_closed_3301v.obj", "penguin_3362v.obj",
+                                           "torus_genus1_2304v.obj", "skull_genus2_5154v.obj",
+                                           "cat_7949v.obj", "blub_fish_10786v.obj",
+                                           "stanford_bunny_open_35947v.obj",
+                                           "nefertiti_49971v.obj"));
+
 }  // namespace
 }  // namespace ws

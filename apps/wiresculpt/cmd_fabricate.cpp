@@ -12,6 +12,8 @@
 #include "cli_params.h"
 #include "commands.h"
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/export/curve_readers.h"
+#include "wiresculpt/mesh/io.h"
 #include "wiresculpt/pipeline/documents.h"
 #include "wiresculpt/pipeline/fabrication_pack.h"
 
@@ -26,9 +28,13 @@ namespace {
 struct FabricateArgs {
   std::filesystem::path dir;
   std::string candidate = "1";
+  std::filesystem::path curve;
+  std::string curve_units = "model";
+  std::filesystem::path model;
   std::filesystem::path pack;
   std::filesystem::path params;
   TableOptions options;
+  TableOptions frame;  // up and view, for a curve (a candidates file records its own)
   CommonOptions common;
 };
 
@@ -72,17 +78,62 @@ nlohmann::json fabricate_candidate(const FabricateArgs& args, const FabricationP
                                 progress);
 }
 
+// A wire edited outside WireSculpt: the curve file at its units, scaled by the model when given.
+nlohmann::json fabricate_curve(const FabricateArgs& args, const FabricationParams& params,
+                               const Progress& progress) {
+  const CurveFile curve = read_curve_file(args.curve);
+  const GenerateParams frame_params = generate_params_from(args.frame, {});
+  WireFrame frame;
+  frame.up = frame_params.generate.features.camera.up;
+  frame.view = frame_params.generate.features.views.front();
+  const Vec3 up = frame.up == UpAxis::kZ ? Vec3::UnitZ() : Vec3::UnitY();
+  std::optional<double> mm_per_unit;
+  if (args.curve_units == "mm") {
+    if (params.size_mm || params.height_mm)
+      throw OptionError(
+          "--size-mm and --height-mm do not go with --curve-units mm (the curve is at "
+          "its real size)");
+    mm_per_unit = curve.units_mm.value_or(1.0);
+  } else if (!args.model.empty()) {
+    const ReadResult model = read_mesh(args.model);
+    mm_per_unit = model_scale_mm(bounding_box(model.mesh.V), params, up);
+  }
+  WireSource source;
+  source.label = "curve " + args.curve.filename().string();
+  source.file = args.curve.string();
+  source.model_file = args.model.string();
+  source.edited = true;
+  FabricationParams p = params;
+  if (mm_per_unit) p.size_mm.reset(), p.height_mm.reset();  // the scale is fixed
+  return write_fabrication_pack(curve.spline, p, source, frame, args.pack, progress, mm_per_unit);
+}
+
 }  // namespace
 
 Command register_fabricate(CLI::App& app) {
   auto args = std::make_shared<FabricateArgs>();
   CLI::App* cmd = app.add_subcommand(
       "fabricate", "A candidate at real size: bends, templates, tube and curve files");
-  cmd->add_option("DIR", args->dir, "Folder written by `wiresculpt generate`")->required();
+  auto* dir = cmd->add_option("DIR", args->dir, "Folder written by `wiresculpt generate`");
   cmd->add_option("-n,--candidate", args->candidate,
                   "Which candidate: its rank (1 = best), or 'edited' for the edited candidate a "
                   "session saved")
       ->capture_default_str();
+  auto* curve = cmd->add_option("--curve", args->curve,
+                                "A wire edited outside WireSculpt instead of a candidate: an OBJ "
+                                "(curv or l), USD .usda BasisCurves, Maya .ma nurbsCurve or a JSON "
+                                "list of points");
+  curve->excludes(dir);
+  cmd->add_option("--curve-units", args->curve_units,
+                  "The curve's units: model (scaled to --size-mm/--height-mm: by the model's size "
+                  "with --model, else by the wire's own) or mm (already at real size)")
+      ->check(CLI::IsMember({"model", "mm"}))
+      ->capture_default_str();
+  cmd->add_option("--model", args->model,
+                  "With --curve in model units: the model it was made on, which sets the scale")
+      ->needs(curve);
+  args->frame.add(*cmd, generate_param_infos(),
+                  [](const ParamInfo& i) { return i.key == "up" || i.key == "view"; });
   cmd->add_option("-o,--output", args->pack, "Folder to write the fabrication pack into")
       ->required();
   cmd->add_option("--params", args->params,
@@ -92,7 +143,11 @@ Command register_fabricate(CLI::App& app) {
   return [args] {
     const FabricationParams params = fabrication_params_from(args->options, args->params);
     ProgressDisplay display(args->common);
-    const nlohmann::json r = fabricate_candidate(*args, params, display.progress());
+    if (args->dir.empty() && args->curve.empty())
+      throw OptionError("give a generate folder DIR, or a curve with --curve");
+    const nlohmann::json r = args->curve.empty()
+                                 ? fabricate_candidate(*args, params, display.progress())
+                                 : fabricate_curve(*args, params, display.progress());
     display.finish();
     if (!args->common.quiet) print_summary(r, args->pack);
     return 0;

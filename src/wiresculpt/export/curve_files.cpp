@@ -232,13 +232,11 @@ std::string wire_obj(const ClosedBSpline& mm, const Eigen::MatrixX3d& polyline,
       append_xyz(out, polyline.row(i));
       out += '\n';
     }
-    out += 'l';
-    for (int i = 0; i <= polyline.rows(); ++i) {
-      // Closed: the last index is the first point again.
-      out += ' ';
-      out += std::to_string(n + 1 + (i < polyline.rows() ? i : 0));
-    }
-    out += '\n';
+    // One `l` element per segment: some importers (Blender 3.4's) read only the first segment of
+    // a longer `l`. Closed: the last segment ends at the first point again.
+    const int m = static_cast<int>(polyline.rows());
+    for (int i = 0; i < m; ++i)
+      out += "l " + std::to_string(n + 1 + i) + ' ' + std::to_string(n + 1 + (i + 1) % m) + '\n';
   }
   return out;
 }

@@ -35,10 +35,12 @@ namespace ws {
 
 // The OBJ text: comments with the units and counts, then group `wire_curve` (n vertices and the
 // periodic cubic as a `curv` ... `end` block) and, when `polyline` is not empty, group
-// `wire_polyline` (its points as vertices and one closed `l` element: the last index repeats
-// the first). `polyline`: #P by 3 points along the wire in mm, the start not repeated (as
-// ClosedBSpline::sample gives them). `name` prefixes the two group names. Throws OptionError
-// for an invalid spline or a non-finite polyline point. `units` is written in the header
+// `wire_polyline` (its points as vertices and one two-point `l` element per segment, the last
+// ending at the first point: importers that read only the first segment of an `l` line, as
+// Blender 3.4's does, still get the whole wire). `polyline`: #P by 3 points along the wire in mm,
+// the start not repeated (as ClosedBSpline::sample gives them). `name` prefixes the two group
+// names. Throws OptionError for an invalid spline or a non-finite polyline point. `units` is
+// written in the header
 // ("mm" for fabrication; `generate` writes its candidates in the model's units).
 std::string wire_obj(const ClosedBSpline& mm, const Eigen::MatrixX3d& polyline,
                      const std::string& name = "wire", const std::string& units = "mm");

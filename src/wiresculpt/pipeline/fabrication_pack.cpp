@@ -268,6 +268,15 @@ FabricateOptions FabricationParams::resolve(const Vec3& up) const {
   return o;
 }
 
+double model_scale_mm(const BoundingBox& box, const FabricationParams& p, const Vec3& up) {
+  const double extent =
+      p.height_mm ? std::abs(box.extent().dot(up.normalized())) : box.extent().maxCoeff();
+  if (!(extent > 0.0))
+    throw OptionError(p.height_mm ? "height-mm" : "size-mm",
+                      "the model has no extent to scale by (a flat or empty bounding box)");
+  return (p.height_mm ? *p.height_mm : p.size_mm.value_or(200.0)) / extent;
+}
+
 Paper FabricationParams::resolve_paper() const {
   if (paper == "a4") return Paper::kA4;
   if (paper == "letter") return Paper::kLetter;

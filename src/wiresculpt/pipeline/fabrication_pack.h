@@ -70,6 +70,13 @@ nlohmann::json write_fabrication_pack(const ClosedBSpline& wire, const Fabricati
                                       const Progress& progress = {},
                                       std::optional<double> mm_per_unit = {});
 
+// The scale (mm per model unit) that gives a model of this bounding box the size the params ask
+// for: size-mm for its longest side (200 by default), or height-mm along `up`. For a curve edited
+// outside WireSculpt in the model's units (`fabricate --curve --model`), so that the wire is
+// scaled with the model rather than by its own extent. Throws OptionError for a flat box.
+double model_scale_mm(const BoundingBox& model_box, const FabricationParams& params,
+                      const Vec3& up);
+
 // The text of bends.csv and steps.md for a plan (exposed for tests and for front ends that show
 // the steps). `report` is report.json's content (wire diameter, cut length, allowance).
 std::string bends_csv(const BendPlan& plan);
