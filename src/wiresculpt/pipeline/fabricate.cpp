@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/core/format.h"
 #include "wiresculpt/curve/tube.h"
 
 namespace ws {
@@ -15,17 +16,20 @@ double FabricateOptions::min_bend_radius() const {
 void FabricateOptions::validate() const {
   size.validate();
   if (!(std::isfinite(wire_mm) && wire_mm > 0.0))
-    throw OptionError("--wire-mm must be > 0, got " + std::to_string(wire_mm));
+    throw OptionError("wire-mm", "wire-mm must be > 0, got " + format_shortest(wire_mm));
   if (!(std::isfinite(min_bend_radius_mm) && min_bend_radius_mm >= 0.0))
-    throw OptionError("--min-bend-radius-mm must be >= 0 (0: 2 x the wire diameter), got " +
-                      std::to_string(min_bend_radius_mm));
+    throw OptionError("min-bend-radius-mm",
+                      "min-bend-radius-mm must be >= 0 (0: 2 x the wire diameter), got " +
+                          format_shortest(min_bend_radius_mm));
   if (!(std::isfinite(allowance_mm) && allowance_mm >= 0.0))
-    throw OptionError("--allowance-mm must be >= 0, got " + std::to_string(allowance_mm));
+    throw OptionError("allowance-mm",
+                      "allowance-mm must be >= 0, got " + format_shortest(allowance_mm));
   if (!(relax_max_displacement_mm >= 0.0))
-    throw OptionError("--relax-max-move-mm must be >= 0, got " +
-                      std::to_string(relax_max_displacement_mm));
+    throw OptionError("relax-max-move-mm", "relax-max-move-mm must be >= 0, got " +
+                                               format_shortest(relax_max_displacement_mm));
   if (tube_sides < 3 || tube_sides > 1024)
-    throw OptionError("--tube-sides must be in [3, 1024], got " + std::to_string(tube_sides));
+    throw OptionError("tube-sides",
+                      "tube-sides must be in [3, 1024], got " + std::to_string(tube_sides));
   bends.validate();
 }
 
