@@ -204,6 +204,19 @@ TEST(CliGenerate, InvalidOptionsAreRefusedClearlyWithoutOutput) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(CliGenerate, AnOutputThatCannotBeWrittenIsAnOutputErrorWithThePathAndTheReason) {
+  const std::filesystem::path dir = test::temp_dir("gen_unwritable");
+  std::ofstream(dir / "a_file") << "not a folder";
+  // A folder inside a regular file cannot be made: the OS says "Not a directory".
+  const RunResult r = run_cli(generate_cmd(dir / "a_file" / "out"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a_file/out"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Not a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}
+
 // Starts `wiresculpt generate` on the bundled model with extra options, sends SIGTERM after
 // `after_ms` and checks that it ends promptly with 130 and without output.
 void expect_clean_cancel(const char* opt, const char* value, int after_ms) {
