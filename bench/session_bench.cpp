@@ -1,6 +1,7 @@
 // The live session's warm paths (pipeline/session.h) on a ~50k-vertex model: a new lambda, a
 // drag, adding and removing a site, undo; each measured from a session that has generated once.
-// The whole-process figures (`serve` over pipes beside a cold `generate`) are scripts/bench_serve.py.
+// The whole-process figures (`serve` over pipes beside a cold `generate`) are
+// scripts/bench_serve.py.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -31,7 +32,8 @@ ws::Vec3 beside_the_wire(double at) {
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     if ((mesh.vertex(v) - on).norm() > 8 * lbar) continue;
     double d = INFINITY;
-    for (int i = 0; i < pts.rows(); ++i) d = std::min(d, (pts.row(i).transpose() - mesh.vertex(v)).norm());
+    for (int i = 0; i < pts.rows(); ++i)
+      d = std::min(d, (pts.row(i).transpose() - mesh.vertex(v)).norm());
     if (d > 3 * lbar && d < 6 * lbar) return mesh.vertex(v);
   }
   return on;

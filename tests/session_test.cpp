@@ -116,6 +116,16 @@ TEST(Session, UpdateReRunsOnlyTheStaleStagesAndMatchesAFreshRun) {
   s.set({{"lambda", 1.0}});
   s.update();
   EXPECT_EQ(candidate_json(s.candidates()[0], 1), first);
+  // A new attraction re-weights the same feature lines: the same as a fresh run with it.
+  s.set({{"a", 1.5}});
+  s.update();
+  EXPECT_EQ(s.timings().front().stage, "attraction");
+  Session fresh_a;
+  nlohmann::json oa = quick();
+  oa["a"] = 1.5;
+  fresh_a.open(test::bundled_spot(), oa);
+  fresh_a.update();
+  EXPECT_EQ(candidate_json(s.candidates()[0], 1), candidate_json(fresh_a.candidates()[0], 1));
 }
 
 TEST(Session, ACancelledUpdateLeavesTheSessionAsItWas) {

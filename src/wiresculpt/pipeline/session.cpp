@@ -163,100 +163,125 @@ void Session::require_model() const {
   if (!is_open()) throw OptionError("model", "model: no model is open");
 }
 
+namespace {
+
+// The stages of an update, each on the state being made (a copy of the committed one).
+
+void run_model(Session::State& s, const Progress& progress) {
+  ModelOptions mo = s.params.model;
+  mo.map_input_vertices = false;
+  auto model =
+      std::make_shared<Model>(s.in_memory ? load_model(*s.in_memory, s.file.string(), mo, progress)
+                                          : load_model(s.file, mo, progress));
+  s.graph = std::make_shared<SurfaceGraph>(model->working.mesh);
+  s.closest = std::make_shared<ClosestPointQuery>(model->working.mesh);
+  s.mass = std::make_shared<Eigen::VectorXd>(lumped_mass_diagonal(model->working.mesh));
+  s.model = std::move(model);
+}
+
+void run_geodesics(Session::State& s, const Progress& progress) {
+  progress.report("factor", 0.0);
+  s.heat = std::make_shared<HeatGeodesics>(s.model->working.mesh, s.params.heat_options());
+  progress.report("factor", 1.0);
+  progress.check_cancel();
+}
+
+void run_curvature(Session::State& s, const Progress& progress) {
+  progress.report("curvature", 0.0);
+  s.curvature = std::make_shared<Curvature>(
+      compute_curvature(s.model->working.mesh, s.params.generate.features.curvature));
+  progress.report("curvature", 1.0);
+  progress.check_cancel();
+}
+
+void run_landmarks(Session::State& s, const Progress& progress) {
+  const TriMesh& mesh = s.model->working.mesh;
+  const FeatureStageOptions& o = s.params.generate.features;
+  LandmarkSet set = detect_landmarks(mesh, o.landmarks, progress, s.heat.get());
+  s.landmarks = std::make_shared<LandmarkSet>(apply_edits(std::move(set), mesh, o.edits));
+  progress.check_cancel();
+  if (s.features && !s.stale.test(static_cast<int>(Stage::kFeatureLines))) {
+    auto fs = std::make_shared<FeatureStage>(*s.features);  // new sites, the same lines
+    fs->landmarks = *s.landmarks;
+    s.features = std::move(fs);
+  }
+}
+
+void run_feature_lines(Session::State& s, const Progress& progress) {
+  s.features = feature_stage(*s.model, *s.heat, *s.curvature, *s.landmarks,
+                             s.params.generate.features, progress);
+  s.stale.reset(static_cast<int>(Stage::kAttraction));  // made with the lines
+}
+
+// Only a and b changed: the same lines and distance, new attraction weights.
+void run_attraction(Session::State& s, const Progress&) {
+  auto fs = std::make_shared<FeatureStage>(*s.features);
+  fs->attraction =
+      attraction_weights(fs->distance_to_features, s.params.generate.features.attraction,
+                         s.model->working.mean_edge_length);
+  s.features = std::move(fs);
+}
+
+void run_search(Session::State& s, const Progress& progress) {
+  const std::vector<Landmark> sites = free_sites(s.features->landmarks, s.locks);
+  if (sites.empty() && s.locks.empty())
+    throw InputError(s.file.string(), "no landmark sites were found");
+  s.search = std::make_shared<SearchStage>(run_search_stage(
+      *s.model, *s.heat, *s.graph, *s.features, s.params.generate, sites, s.locks, progress));
+}
+
+void run_ranking(Session::State& s, const Progress&) {
+  const GenerateOptions& g = s.params.generate;
+  const double lbar = s.model->working.mean_edge_length;
+  s.feature_field = std::make_shared<Eigen::VectorXd>(
+      feature_field(s.features->distance_to_features, lbar, g.rank));
+  s.energies = std::make_shared<std::vector<WireEnergy>>(
+      rank_wires(s.search->wires, *s.feature_field, *s.mass, lbar, g.rank, g.search.threads));
+}
+
+void run_splines(Session::State& s, const Progress& progress) {
+  const GenerateOptions& g = s.params.generate;
+  s.fits = std::make_shared<FittedWires>(
+      fit_wires(s.search->wires, *s.features, s.model->working.mesh, g.fit,
+                s.model->working.mean_edge_length, g.search.threads, progress));
+}
+
+}  // namespace
+
 void Session::update(const Progress& progress, Stage last) {
   require_model();
   auto next = std::make_shared<State>(*state_);
   State& s = *next;
   s.timings.clear();
-  const GenerateOptions& g = s.params.generate;
-  auto due = [&](Stage st) {
-    return static_cast<int>(st) <= static_cast<int>(last) && s.stale.test(static_cast<int>(st));
-  };
-  auto timed = [&](Stage st, auto&& fn) {
+  // Locked pieces of the wire being edited are kept in every wire a new search makes.
+  if (const auto* e = history_->now(); e && s.stale.test(static_cast<int>(Stage::kSearch)))
+    s.locks = locked_runs((*e)->wire);
+  using Run = void (*)(State&, const Progress&);
+  // In the order they run (landmarks before the feature lines: an automatic view looks at them).
+  const std::pair<Stage, Run> stages[] = {{Stage::kModel, run_model},
+                                          {Stage::kGeodesics, run_geodesics},
+                                          {Stage::kCurvature, run_curvature},
+                                          {Stage::kLandmarks, run_landmarks},
+                                          {Stage::kFeatureLines, run_feature_lines},
+                                          {Stage::kAttraction, run_attraction},
+                                          {Stage::kSearch, run_search},
+                                          {Stage::kRanking, run_ranking},
+                                          {Stage::kSplines, run_splines}};
+  bool new_candidates = false;
+  for (const auto& [stage, run] : stages) {
+    if (static_cast<int>(stage) > static_cast<int>(last) || !s.stale.test(static_cast<int>(stage)))
+      continue;
     const Clock::time_point t0 = Clock::now();
-    fn();
-    s.timings.push_back({stage_name(st), seconds_since(t0)});
-    s.stale.reset(static_cast<int>(st));
-  };
-  if (due(Stage::kModel)) {
-    timed(Stage::kModel, [&] {
-      ModelOptions mo = s.params.model;
-      mo.map_input_vertices = false;
-      auto model = std::make_shared<Model>(
-          s.in_memory ? load_model(*s.in_memory, s.file.string(), mo, progress)
-                      : load_model(s.file, mo, progress));
-      s.graph = std::make_shared<SurfaceGraph>(model->working.mesh);
-      s.closest = std::make_shared<ClosestPointQuery>(model->working.mesh);
-      s.mass = std::make_shared<Eigen::VectorXd>(lumped_mass_diagonal(model->working.mesh));
-      s.model = std::move(model);
-    });
+    run(s, progress);
+    s.timings.push_back({stage_name(stage), seconds_since(t0)});
+    s.stale.reset(static_cast<int>(stage));
+    new_candidates = new_candidates || stage >= Stage::kSearch;
   }
-  const TriMesh* mesh = s.model ? &s.model->working.mesh : nullptr;
-  const double lbar = s.model ? s.model->working.mean_edge_length : 0.0;
-  if (due(Stage::kGeodesics))
-    timed(Stage::kGeodesics, [&] {
-      progress.report("factor", 0.0);
-      s.heat = std::make_shared<HeatGeodesics>(*mesh, s.params.heat_options());
-      progress.report("factor", 1.0);
-      progress.check_cancel();
-    });
-  if (due(Stage::kCurvature))
-    timed(Stage::kCurvature, [&] {
-      progress.report("curvature", 0.0);
-      s.curvature = std::make_shared<Curvature>(compute_curvature(*mesh, g.features.curvature));
-      progress.report("curvature", 1.0);
-      progress.check_cancel();
-    });
-  const bool landmarks_ran = due(Stage::kLandmarks);
-  if (landmarks_ran)
-    timed(Stage::kLandmarks, [&] {
-      LandmarkSet set = detect_landmarks(*mesh, g.features.landmarks, progress, s.heat.get());
-      s.landmarks =
-          std::make_shared<LandmarkSet>(apply_edits(std::move(set), *mesh, g.features.edits));
-      progress.check_cancel();
-    });
-  if (landmarks_ran && s.features && !due(Stage::kFeatureLines) && !due(Stage::kAttraction)) {
-    auto fs = std::make_shared<FeatureStage>(*s.features);  // new sites, the same lines
-    fs->landmarks = *s.landmarks;
-    s.features = std::move(fs);
-  }
-  if (due(Stage::kFeatureLines) || due(Stage::kAttraction)) {
-    const Clock::time_point t0 = Clock::now();
-    s.features = feature_stage(*s.model, *s.heat, *s.curvature, *s.landmarks, g.features, progress);
-    s.timings.push_back({"feature lines", seconds_since(t0)});
-    s.stale.reset(static_cast<int>(Stage::kFeatureLines));
-    s.stale.reset(static_cast<int>(Stage::kAttraction));
-  }
-  const bool searched = due(Stage::kSearch);
-  if (searched) {
-    timed(Stage::kSearch, [&] {
-      // Locked pieces of the wire being edited are kept in every new wire.
-      if (const auto* e = history_->now()) s.locks = locked_runs((*e)->wire);
-      const std::vector<Landmark> sites = free_sites(s.features->landmarks, s.locks);
-      if (sites.empty() && s.locks.empty())
-        throw InputError(s.file.string(), "no landmark sites were found");
-      s.search = std::make_shared<SearchStage>(
-          run_search_stage(*s.model, *s.heat, *s.graph, *s.features, g, sites, s.locks, progress));
-    });
-  }
-  const bool ranked = due(Stage::kRanking), fitted = due(Stage::kSplines);
-  if (ranked)
-    timed(Stage::kRanking, [&] {
-      s.feature_field = std::make_shared<Eigen::VectorXd>(
-          feature_field(s.features->distance_to_features, lbar, g.rank));
-      s.energies = std::make_shared<std::vector<WireEnergy>>(
-          rank_wires(s.search->wires, *s.feature_field, *s.mass, lbar, g.rank, g.search.threads));
-    });
-  if (fitted)
-    timed(Stage::kSplines, [&] {
-      s.fits = std::make_shared<FittedWires>(
-          fit_wires(s.search->wires, *s.features, *mesh, g.fit, lbar, g.search.threads, progress));
-    });
-  if (ranked || fitted)
+  if (new_candidates)
     s.candidates = std::make_shared<std::vector<Candidate>>(
-        select_candidates(s.search->wires, *s.energies, *s.fits, g));
+        select_candidates(s.search->wires, *s.energies, *s.fits, s.params.generate));
   state_ = std::move(next);
-  if (searched || ranked || fitted) *history_ = {};  // the candidates changed: a new start
+  if (new_candidates) *history_ = {};  // the candidates changed: a new start
 }
 
 const Model& Session::model() const {

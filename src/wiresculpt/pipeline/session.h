@@ -125,6 +125,8 @@ class Session {
 
   std::shared_ptr<const SessionSnapshot> snapshot() const;
 
+  struct State;  // every stage's result (defined in session.cpp)
+
   // Writes exactly the files `generate` writes (with the edited candidate, when there is one, in
   // candidates.json as "edited" and as candidate_edited.obj / .svg). Throws OutputError.
   void save(const std::filesystem::path& dir, const Progress& progress = {}) const;
@@ -133,7 +135,6 @@ class Session {
                            int rank = 0, const Progress& progress = {}) const;
 
  private:
-  struct State;
   struct History;
   std::shared_ptr<const State> state_;
   std::unique_ptr<History> history_;
