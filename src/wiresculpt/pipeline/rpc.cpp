@@ -220,98 +220,113 @@ nlohmann::json fabricate(Session& s, const nlohmann::json& p, const Progress& pr
 
 using Method = std::function<nlohmann::json(Session&, const nlohmann::json&, const Progress&)>;
 
+// The model, its options, generating and the files.
+std::vector<std::pair<std::string, Method>> model_methods() {
+  return {{"open", open_model},
+          {"set",
+           [](Session& s, const nlohmann::json& p, const Progress&) {
+             return nlohmann::json{{"stale", stage_names(s.set(object_field(p, "options")))}};
+           }},
+          {"generate",
+           [](Session& s, const nlohmann::json& p, const Progress& progress) {
+             if (p.contains("options")) s.set(object_field(p, "options"));
+             s.update(progress);
+             return candidates_result(s);
+           }},
+          {"save",
+           [](Session& s, const nlohmann::json& p, const Progress& progress) {
+             const std::filesystem::path dir = text_field(p, "dir");
+             s.save(dir, progress);
+             return nlohmann::json{{"dir", dir.string()}};
+           }},
+          {"fabricate", fabricate},
+          {"features",
+           [](Session& s, const nlohmann::json&, const Progress& progress) {
+             s.update(progress, Stage::kAttraction);
+             return features_json(s.model_file(), s.model().working.mesh, s.mean_edge_length(),
+                                  s.features(), to_json(s.params()));
+           }},
+          {"params",
+           [](Session&, const nlohmann::json&, const Progress&) { return param_table_json(); }}};
+}
+
+// The candidates and choosing one.
+std::vector<std::pair<std::string, Method>> candidate_methods() {
+  return {{"candidates",
+           [](Session& s, const nlohmann::json&, const Progress&) { return candidates_result(s); }},
+          {"candidate",
+           [](Session& s, const nlohmann::json& p, const Progress&) {
+             const int rank = integer_field(p, "rank");
+             const auto& c = s.candidates();
+             if (rank < 1 || rank > static_cast<int>(c.size()))
+               throw OptionError("rank", "rank " + std::to_string(rank) +
+                                             " is not a candidate (1 to " +
+                                             std::to_string(c.size()) + ")");
+             return candidate_json(c[rank - 1], rank);
+           }},
+          {"select", [](Session& s, const nlohmann::json& p, const Progress&) {
+             s.select(integer_field(p, "rank"));
+             return edited_result(s);
+           }}};
+}
+
+// The edits of the chosen candidate and their history.
+std::vector<std::pair<std::string, Method>> edit_methods() {
+  return {{"edited",
+           [](Session& s, const nlohmann::json&, const Progress&) { return edited_result(s); }},
+          {"edit.add_site",
+           [](Session& s, const nlohmann::json& p, const Progress&) {
+             s.add_site(point_field(p, "point"));
+             return edited_result(s);
+           }},
+          {"edit.remove_site",
+           [](Session& s, const nlohmann::json& p, const Progress&) {
+             s.remove_site(integer_field(p, "site"));
+             return edited_result(s);
+           }},
+          {"edit.drag",
+           [](Session& s, const nlohmann::json& p, const Progress&) {
+             s.drag(point_field(p, "point"));
+             return edited_result(s);
+           }},
+          {"edit.lock",
+           [](Session& s, const nlohmann::json& p, const Progress&) {
+             s.lock(integers_field(p, "pieces"));
+             return edited_result(s);
+           }},
+          {"edit.unlock",
+           [](Session& s, const nlohmann::json& p, const Progress&) {
+             s.unlock(integers_field(p, "pieces"));
+             return edited_result(s);
+           }},
+          {"edit.move_start",
+           [](Session& s, const nlohmann::json& p, const Progress&) {
+             s.move_start(number_field(p, "arc"));
+             return edited_result(s);
+           }},
+          {"edit.smoothness",
+           [](Session& s, const nlohmann::json& p, const Progress&) {
+             s.set_smoothness(number_field(p, "value"));
+             return edited_result(s);
+           }},
+          {"undo",
+           [](Session& s, const nlohmann::json&, const Progress&) {
+             s.undo();
+             return edited_result(s);
+           }},
+          {"redo", [](Session& s, const nlohmann::json&, const Progress&) {
+             s.redo();
+             return edited_result(s);
+           }}};
+}
+
 const std::map<std::string, Method, std::less<>>& methods() {
-  static const std::map<std::string, Method, std::less<>> m = {
-      {"open", open_model},
-      {"set",
-       [](Session& s, const nlohmann::json& p, const Progress&) {
-         return nlohmann::json{{"stale", stage_names(s.set(object_field(p, "options")))}};
-       }},
-      {"generate",
-       [](Session& s, const nlohmann::json& p, const Progress& progress) {
-         if (p.contains("options")) s.set(object_field(p, "options"));
-         s.update(progress);
-         return candidates_result(s);
-       }},
-      {"candidates",
-       [](Session& s, const nlohmann::json&, const Progress&) { return candidates_result(s); }},
-      {"candidate",
-       [](Session& s, const nlohmann::json& p, const Progress&) {
-         const int rank = integer_field(p, "rank");
-         const auto& c = s.candidates();
-         if (rank < 1 || rank > static_cast<int>(c.size()))
-           throw OptionError("rank", "rank " + std::to_string(rank) + " is not a candidate (1 to " +
-                                         std::to_string(c.size()) + ")");
-         return candidate_json(c[rank - 1], rank);
-       }},
-      {"select",
-       [](Session& s, const nlohmann::json& p, const Progress&) {
-         s.select(integer_field(p, "rank"));
-         return edited_result(s);
-       }},
-      {"edited",
-       [](Session& s, const nlohmann::json&, const Progress&) { return edited_result(s); }},
-      {"edit.add_site",
-       [](Session& s, const nlohmann::json& p, const Progress&) {
-         s.add_site(point_field(p, "point"));
-         return edited_result(s);
-       }},
-      {"edit.remove_site",
-       [](Session& s, const nlohmann::json& p, const Progress&) {
-         s.remove_site(integer_field(p, "site"));
-         return edited_result(s);
-       }},
-      {"edit.drag",
-       [](Session& s, const nlohmann::json& p, const Progress&) {
-         s.drag(point_field(p, "point"));
-         return edited_result(s);
-       }},
-      {"edit.lock",
-       [](Session& s, const nlohmann::json& p, const Progress&) {
-         s.lock(integers_field(p, "pieces"));
-         return edited_result(s);
-       }},
-      {"edit.unlock",
-       [](Session& s, const nlohmann::json& p, const Progress&) {
-         s.unlock(integers_field(p, "pieces"));
-         return edited_result(s);
-       }},
-      {"edit.move_start",
-       [](Session& s, const nlohmann::json& p, const Progress&) {
-         s.move_start(number_field(p, "arc"));
-         return edited_result(s);
-       }},
-      {"edit.smoothness",
-       [](Session& s, const nlohmann::json& p, const Progress&) {
-         s.set_smoothness(number_field(p, "value"));
-         return edited_result(s);
-       }},
-      {"undo",
-       [](Session& s, const nlohmann::json&, const Progress&) {
-         s.undo();
-         return edited_result(s);
-       }},
-      {"redo",
-       [](Session& s, const nlohmann::json&, const Progress&) {
-         s.redo();
-         return edited_result(s);
-       }},
-      {"save",
-       [](Session& s, const nlohmann::json& p, const Progress& progress) {
-         const std::filesystem::path dir = text_field(p, "dir");
-         s.save(dir, progress);
-         return nlohmann::json{{"dir", dir.string()}};
-       }},
-      {"fabricate", fabricate},
-      {"features",
-       [](Session& s, const nlohmann::json&, const Progress& progress) {
-         s.update(progress, Stage::kAttraction);
-         return features_json(s.model_file(), s.model().working.mesh, s.mean_edge_length(),
-                              s.features(), to_json(s.params()));
-       }},
-      {"params",
-       [](Session&, const nlohmann::json&, const Progress&) { return param_table_json(); }},
-  };
+  static const std::map<std::string, Method, std::less<>> m = [] {
+    std::map<std::string, Method, std::less<>> all;
+    for (auto part : {model_methods, candidate_methods, edit_methods})
+      for (auto& [name, method] : part()) all.emplace(name, std::move(method));
+    return all;
+  }();
   return m;
 }
 
