@@ -27,6 +27,18 @@ if(WS_SYSTEM_PYTHON)
                    ${CMAKE_CURRENT_SOURCE_DIR}/python/test_serve_protocol.py)
   set_tests_properties(Python.ServeProtocol PROPERTIES
     ENVIRONMENT "WIRESCULPT_BIN=$<TARGET_FILE:wiresculpt_cli>" TIMEOUT 900)
+  # The Maya plug-in without Maya (docs/maya.md): its core against the engine (the shared models in
+  # a test of their own, so that ctest -j runs them beside the rest).
+  foreach(part IN ITEMS "Core;test_core.py;not shared" "SharedModels;test_core.py;shared")
+    list(GET part 0 name)
+    list(GET part 1 file)
+    list(GET part 2 filter)
+    add_test(NAME Maya.${name}
+             COMMAND ${WS_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider -k "${filter}"
+                     ${CMAKE_CURRENT_SOURCE_DIR}/maya/${file})
+    set_tests_properties(Maya.${name} PROPERTIES
+      ENVIRONMENT "WIRESCULPT_BIN=$<TARGET_FILE:wiresculpt_cli>" TIMEOUT 900)
+  endforeach()
 else()
   message(WARNING "no /usr/bin/python3: the Python tests are not run (scripts/install-deps.sh)")
 endif()
