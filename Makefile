@@ -1,5 +1,5 @@
 # What a user types. Every target installs missing Debian packages first (scripts/install-deps.sh).
-.PHONY: all deps build test demo bench asan fuzz format clean
+.PHONY: all deps build test demo bench asan fuzz format clean maya-module
 
 JOBS ?= $(shell nproc)
 FUZZ_SECONDS ?= 30
@@ -16,6 +16,12 @@ build: deps
 
 test: build
 	@ctest --preset release -j $(JOBS)
+
+# The Maya module (docs/maya.md): build/wiresculpt-maya.zip, staged in build/maya-module/.
+# MAYA_WITH_BINARY=1 copies build/bin/wiresculpt into the module's bin/.
+maya-module: build
+	@/usr/bin/python3 maya/make_module.py --binary build/bin/wiresculpt \
+		--out build/wiresculpt-maya.zip $(if $(MAYA_WITH_BINARY),--with-binary)
 
 demo: build
 	@./scripts/demo.sh

@@ -28,8 +28,9 @@ if(WS_SYSTEM_PYTHON)
   set_tests_properties(Python.ServeProtocol PROPERTIES
     ENVIRONMENT "WIRESCULPT_BIN=$<TARGET_FILE:wiresculpt_cli>" TIMEOUT 900)
   # The Maya plug-in without Maya (docs/maya.md): its core against the engine (the shared models in
-  # a test of their own, so that ctest -j runs them beside the rest).
-  foreach(part IN ITEMS "Core;test_core.py;not shared" "SharedModels;test_core.py;shared")
+  # a test of their own, so that ctest -j runs them beside the rest), and its Maya layer checked.
+  foreach(part IN ITEMS "Core;test_core.py;not shared" "SharedModels;test_core.py;shared"
+                        "Layer;test_layer.py;")
     list(GET part 0 name)
     list(GET part 1 file)
     list(GET part 2 filter)

@@ -448,6 +448,28 @@ def test_every_shared_model_as_a_maya_mesh(engine_binary):
             s.close()
 
 
+def test_the_module_table_is_the_engines(table, tmp_path, engine_binary):
+    """make_module writes the engine's table as the module's params_table.json, and the core reads
+    it back to the same parameters."""
+    import make_module
+    entries = make_module.stage(str(tmp_path / "stage"), engine_binary, False)
+    path = next(p for p, name in entries if name.endswith("params_table.json"))
+    shipped = params.load_table(path, reserved_flags=node_spec.RESERVED_FLAGS)
+    assert json.load(open(path)) == table.raw
+    assert [(p.key, p.attr, p.short_flag) for p in shipped.generate] == \
+        [(p.key, p.attr, p.short_flag) for p in table.generate]
+
+
+def test_docs_maya_md_lists_every_option_with_its_attribute_and_flags(table):
+    """docs/maya.md's tables are the engine's table as the plug-in names it."""
+    from conftest import ROOT
+    doc = (ROOT / "docs" / "maya.md").read_text()
+    for p in table.generate:
+        assert "| `%s` | `%s` | `%s`, `%s` |" % (p.key, p.attr, p.short_flag, p.long_flag) in doc, p.key
+    for p in table.fabrication:
+        assert "| `%s` | `%s`, `%s` |" % (p.key, p.short_flag, p.long_flag) in doc, p.key
+
+
 def test_a_model_the_engine_cannot_open_fails_the_job_and_says_why(engine_binary, tmp_path):
     bad = tmp_path / "broken.obj"
     bad.write_text("v 0 0 0\nv 1 0 0\nf 1 2 9\n")
