@@ -252,11 +252,11 @@ def _make_attribute(spec):
         fn = om.MFnNumericAttribute()
         obj = fn.create(spec.name, spec.short, numeric[kind], spec.default or 0)
         _limits(fn, spec, lambda v: v)
-    elif kind == "distance":
+    elif kind == "distance":  # values in Maya's internal unit, centimetres
         fn = om.MFnUnitAttribute()
-        cm = lambda v: om.MDistance(v, om.MDistance.kCentimeters)  # noqa: E731
-        obj = fn.create(spec.name, spec.short, om.MFnUnitAttribute.kDistance, cm(spec.default or 0))
-        _limits(fn, spec, cm)
+        obj = fn.create(spec.name, spec.short, om.MFnUnitAttribute.kDistance,
+                        float(spec.default or 0.0))
+        _limits(fn, spec, float)
     elif kind == "enum":
         fn = om.MFnEnumAttribute()
         obj = fn.create(spec.name, spec.short, int(spec.default or 0))
@@ -323,7 +323,10 @@ _MULTI_USE = ("text list", "point list", "integer list")
 
 def _add_flags(syntax, flags):
     for short, long_name, args in flags:
-        syntax.addFlag(short, long_name, [_ARG_TYPES[a] for a in args])
+        if args:
+            syntax.addFlag(short, long_name, [_ARG_TYPES[a] for a in args])
+        else:  # a flag without arguments
+            syntax.addFlag(short, long_name)
 
 
 def _add_option_flags(syntax, params):
