@@ -210,11 +210,9 @@ std::vector<Entry<GenerateParams>> landmark_entries() {
     t.push_back(custom<P>(
         i,
         [](const P& p) {
-          // As "X,Y,Z" texts, the form the command line takes.
+          // As points [x, y, z] (a value may also be given as "X,Y,Z", the command line's form).
           nlohmann::json a = nlohmann::json::array();
-          for (const Vec3& v : p.generate.features.edits.add)
-            a.push_back(format_shortest(v.x()) + "," + format_shortest(v.y()) + "," +
-                        format_shortest(v.z()));
+          for (const Vec3& v : p.generate.features.edits.add) a.push_back({v.x(), v.y(), v.z()});
           return a;
         },
         [](P& p, const nlohmann::json& v) {
