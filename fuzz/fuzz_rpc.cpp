@@ -18,11 +18,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!request.notification &&
         !(request.id.is_null() || request.id.is_number() || request.id.is_string()))
       std::abort();
-    (void)ws::rpc_result(request.id, request.params).dump();
+    (void)ws::rpc_line(ws::rpc_result(request.id, request.params));
   } else {
     const int code = error.at("error").at("code").get<int>();
     if (code != ws::kRpcParseError && code != ws::kRpcInvalidRequest) std::abort();
-    (void)error.dump();
+    (void)ws::rpc_line(error);
   }
   return 0;
 }

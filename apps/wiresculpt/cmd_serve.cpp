@@ -30,7 +30,7 @@ struct ServeArgs {
 class LineWriter {
  public:
   void write(const nlohmann::json& message) {
-    const std::string line = message.dump() + "\n";
+    const std::string line = rpc_line(message) + "\n";
     const std::lock_guard<std::mutex> lock(mutex_);
     std::fwrite(line.data(), 1, line.size(), stdout);
     std::fflush(stdout);

@@ -2,12 +2,25 @@
 
 namespace ws {
 
+namespace {
+
+// The parser's message quotes the bytes it read last, which need not be text: only printable
+// ASCII is kept.
+std::string printable(std::string_view text) {
+  std::string out(text);
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+  return out;
+}
+
+}  // namespace
+
 bool parse_rpc_request(std::string_view line, RpcRequest& r, nlohmann::json& error) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(line.begin(), line.end());
   } catch (const nlohmann::json::parse_error& e) {
-    error = rpc_error(nullptr, kRpcParseError, std::string("parse error: ") + e.what());
+    error = rpc_error(nullptr, kRpcParseError, "parse error: " + printable(e.what()));
     return false;
   }
   const nlohmann::json id = j.is_object() && j.contains("id") ? j["id"] : nlohmann::json(nullptr);
@@ -45,6 +58,14 @@ nlohmann::json rpc_error(const nlohmann::json& id, int code, const std::string& 
 
 nlohmann::json rpc_notification(const std::string& method, nlohmann::json params) {
   return {{"jsonrpc", "2.0"}, {"method", method}, {"params", std::move(params)}};
+}
+
+}  // namespace ws
+
+namespace ws {
+
+std::string rpc_line(const nlohmann::json& message) {
+  return message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace ws

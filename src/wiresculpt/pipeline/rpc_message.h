@@ -36,4 +36,9 @@ nlohmann::json rpc_error(const nlohmann::json& id, int code, const std::string& 
 // A notification from the server: {"jsonrpc": "2.0", "method": ..., "params": ...}.
 nlohmann::json rpc_notification(const std::string& method, nlohmann::json params);
 
+// One message as the line sent (without the newline). Text that is not valid UTF-8 (a file name
+// or an operating system's message can hold any bytes) is sent with U+FFFD in place of the bad
+// bytes instead of failing.
+std::string rpc_line(const nlohmann::json& message);
+
 }  // namespace ws
