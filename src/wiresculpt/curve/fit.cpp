@@ -337,6 +337,85 @@ Deviation measure(const ClosedBSpline& s, const Path& p, const Data& data,
   return d;
 }
 
+// Solves for the control points at parameters t, then applies `parameter_corrections` rounds of
+// Hoschek's correction (each parameter moved to its closest curve point, order kept), solving
+// again after each; t is left as the last solve's. Counts the solves in `iterations`.
+ClosedBSpline solve_with_corrections(const Solver& solver, const Data& data,
+                                     const std::vector<double>& knots,
+                                     const std::vector<double>& span_weight,
+                                     const FitOptions& options, Eigen::VectorXd& t,
+                                     int& iterations) {
+  const int n = static_cast<int>(knots.size());
+  const int nd = data.size();
+  ClosedBSpline spline = make_closed_bspline(solver.solve(t, knots, span_weight));
+  ++iterations;
+  for (int c = 0; c < options.parameter_corrections; ++c) {
+    Eigen::VectorXd corrected(nd);
+    for (int e = 0; e < nd; ++e) corrected[e] = corrected_parameter(spline, data.point(e), t[e]);
+    for (int e = 1; e < nd; ++e) corrected[e] = std::max(corrected[e], corrected[e - 1]);
+    for (int e = nd - 1; e >= 0 && corrected[e] >= corrected[0] + n; --e) {
+      corrected[e] = std::nextafter(corrected[0] + n, corrected[0]);
+    }
+    t = corrected;
+    spline = make_closed_bspline(solver.solve(t, knots, span_weight));
+    ++iterations;
+  }
+  return spline;
+}
+
+// Spans out of tolerance get a knot at their worst path vertex (or their middle) and half their
+// bending weight, and so do their neighbours' weights (a span's bend is shaped by its neighbours'
+// control points too). Spans shorter than l̄ are not split (no span below l̄ / 2). Returns false
+// when no span is out of tolerance.
+bool refine_knots(const Path& p, const Deviation& dev, const Eigen::VectorXd& t, const Data& data,
+                  const std::vector<double>& vertex_tol, double tol, double lbar,
+                  std::vector<double>& knots, std::vector<double>& span_weight) {
+  const int n = static_cast<int>(knots.size());
+  const int m = p.size();
+  const double L = p.length();
+  std::vector<double> span_vertex_max(n, 0.0);
+  std::vector<int> span_worst(n, -1);
+  for (int j = 0; j < m; ++j) {
+    double r = std::fmod(t[data.of_vertex[j]], static_cast<double>(n));
+    if (r < 0.0) r += n;
+    const int i = std::min(static_cast<int>(r), n - 1);
+    const double scaled = dev.vertex[j] * tol / vertex_tol[j];  // pins count relative to theirs
+    if (scaled > span_vertex_max[i]) {
+      span_vertex_max[i] = scaled;
+      span_worst[i] = j;
+    }
+  }
+  std::vector<char> bad(n, 0), relax(n, 0);
+  for (int i = 0; i < n; ++i) {
+    bad[i] = std::max(span_vertex_max[i], dev.span_curve[i]) > tol;
+    if (bad[i]) {
+      for (int k = -2; k <= 2; ++k) relax[((i + k) % n + n) % n] = 1;
+    }
+  }
+  std::vector<double> new_knots, new_weight;
+  bool changed = false;
+  for (int i = 0; i < n; ++i) {
+    const double a = knots[i], b = i + 1 < n ? knots[i + 1] : L;
+    new_knots.push_back(a);
+    const double w = relax[i] ? 0.5 * span_weight[i] : span_weight[i];
+    new_weight.push_back(w);
+    if (!bad[i]) continue;
+    changed = true;
+    if (b - a < lbar) continue;
+    double at = 0.5 * (a + b);
+    if (span_vertex_max[i] > tol) {
+      const double sv = p.s[span_worst[i]];
+      if (sv >= a + 0.25 * lbar && sv <= b - 0.25 * lbar) at = sv;
+    }
+    new_knots.push_back(at);
+    new_weight.push_back(w);
+  }
+  if (!changed) return false;
+  knots = std::move(new_knots);
+  span_weight = std::move(new_weight);
+  return true;
+}
+
 }  // namespace
 
 FitResult fit_closed_bspline(const Eigen::MatrixX3d& closed_path, const FitOptions& options) {
@@ -347,7 +426,6 @@ FitResult fit_closed_bspline(const Eigen::MatrixX3d& closed_path, const FitOptio
   const double lbar = options.mean_edge_length > 0.0 ? options.mean_edge_length : L / m;
   const double tol = options.tolerance_factor * lbar;
   Data data = densify(p, lbar);
-  const int nd = data.size();
   // Pinned vertices: their own tolerance and a heavier data weight.
   const double pin_tol = options.pin_tolerance_factor * lbar;
   std::vector<double> vertex_tol(m, tol);
@@ -369,20 +447,8 @@ FitResult fit_closed_bspline(const Eigen::MatrixX3d& closed_path, const FitOptio
   for (int round = 0; round <= options.max_refinements; ++round) {
     const int n = static_cast<int>(knots.size());
     Eigen::VectorXd t = chord_parameters(data, knots);
-    ClosedBSpline spline = make_closed_bspline(solver.solve(t, knots, span_weight));
-    ++iterations;
-    for (int c = 0; c < options.parameter_corrections; ++c) {
-      // Hoschek's correction: move each parameter to its closest curve point, keeping order.
-      Eigen::VectorXd corrected(nd);
-      for (int e = 0; e < nd; ++e) corrected[e] = corrected_parameter(spline, data.point(e), t[e]);
-      for (int e = 1; e < nd; ++e) corrected[e] = std::max(corrected[e], corrected[e - 1]);
-      for (int e = nd - 1; e >= 0 && corrected[e] >= corrected[0] + n; --e) {
-        corrected[e] = std::nextafter(corrected[0] + n, corrected[0]);
-      }
-      t = corrected;
-      spline = make_closed_bspline(solver.solve(t, knots, span_weight));
-      ++iterations;
-    }
+    const ClosedBSpline spline =
+        solve_with_corrections(solver, data, knots, span_weight, options, t, iterations);
     // Shift parameters to start at t[0] in [0, n) so the deviation search sees them in order.
     t.array() -= n * std::floor(t[0] / n);
     const Deviation dev = measure(spline, p, data, t);
@@ -407,50 +473,7 @@ FitResult fit_closed_bspline(const Eigen::MatrixX3d& closed_path, const FitOptio
       best.knot_arc_lengths = knots;
     }
     if (error <= tol || round == options.max_refinements) break;
-
-    // Spans out of tolerance get a knot at their worst path vertex (or their middle) and half
-    // their bending weight. Spans shorter than l̄ are not split (no span below l̄ / 2).
-    std::vector<double> span_vertex_max(n, 0.0);
-    std::vector<int> span_worst(n, -1);
-    for (int j = 0; j < m; ++j) {
-      double r = std::fmod(t[data.of_vertex[j]], static_cast<double>(n));
-      if (r < 0.0) r += n;
-      const int i = std::min(static_cast<int>(r), n - 1);
-      const double scaled = dev.vertex[j] * tol / vertex_tol[j];  // pins count relative to theirs
-      if (scaled > span_vertex_max[i]) {
-        span_vertex_max[i] = scaled;
-        span_worst[i] = j;
-      }
-    }
-    std::vector<char> bad(n, 0), relax(n, 0);
-    for (int i = 0; i < n; ++i) {
-      bad[i] = std::max(span_vertex_max[i], dev.span_curve[i]) > tol;
-      // A span's bend is shaped by its neighbours' control points too: relax those as well.
-      if (bad[i]) {
-        for (int k = -2; k <= 2; ++k) relax[((i + k) % n + n) % n] = 1;
-      }
-    }
-    std::vector<double> new_knots, new_weight;
-    bool changed = false;
-    for (int i = 0; i < n; ++i) {
-      const double a = knots[i], b = i + 1 < n ? knots[i + 1] : L;
-      new_knots.push_back(a);
-      const double w = relax[i] ? 0.5 * span_weight[i] : span_weight[i];
-      new_weight.push_back(w);
-      if (!bad[i]) continue;
-      changed = true;
-      if (b - a < lbar) continue;
-      double at = 0.5 * (a + b);
-      if (span_vertex_max[i] > tol) {
-        const double sv = p.s[span_worst[i]];
-        if (sv >= a + 0.25 * lbar && sv <= b - 0.25 * lbar) at = sv;
-      }
-      new_knots.push_back(at);
-      new_weight.push_back(w);
-    }
-    if (!changed) break;
-    knots = std::move(new_knots);
-    span_weight = std::move(new_weight);
+    if (!refine_knots(p, dev, t, data, vertex_tol, tol, lbar, knots, span_weight)) break;
   }
   best.tolerance = tol;
   best.iterations = iterations;

@@ -369,9 +369,9 @@ void add_primitive(const ReadContext& ctx, const tinygltf::Model& model,
   }
 }
 
-}  // namespace
-
-void read_gltf(const ReadContext& ctx, MeshBuilder& out, bool binary) {
+// The container before tinygltf sees it: GLB's header and JSON chunk, or a JSON object, and
+// the JSON's nesting depth.
+void check_container(const ReadContext& ctx, bool binary) {
   const std::string_view d = ctx.data;
   if (d.size() > std::size_t(UINT_MAX)) ctx.fail("file too large for glTF (4 GB or more)");
   if (binary) {
@@ -399,24 +399,11 @@ void read_gltf(const ReadContext& ctx, MeshBuilder& out, bool binary) {
       ctx.fail("content does not look like glTF (not a JSON object)");
     check_json_depth(ctx, d, 0);
   }
+}
 
-  tinygltf::TinyGLTF loader;
-  FsPolicy policy{!ctx.base_dir.empty()};
-  loader.SetFsCallbacks({&fs_file_exists, &fs_expand, &fs_read, &fs_write, &policy});
-  loader.SetImageLoader(&skip_image, nullptr);
-  tinygltf::Model model;
-  std::string err, warn;
-  const std::string base = ctx.base_dir.string();
-  const bool ok =
-      binary ? loader.LoadBinaryFromMemory(&model, &err, &warn,
-                                           reinterpret_cast<const unsigned char*>(d.data()),
-                                           static_cast<unsigned int>(d.size()), base)
-             : loader.LoadASCIIFromString(&model, &err, &warn, d.data(),
-                                          static_cast<unsigned int>(d.size()), base);
-  if (!ok) ctx.fail("cannot load glTF: " + one_line(err.empty() ? warn : err));
-
-  // Roots: the default scene (scene 0 when none is set), or every node no other node names as
-  // a child when the file has no scenes.
+// Roots: the default scene (scene 0 when none is set), or every node no other node names as a
+// child when the file has no scenes.
+std::vector<int> root_nodes(const ReadContext& ctx, const tinygltf::Model& model) {
   std::vector<int> roots;
   if (!model.scenes.empty()) {
     std::size_t s = 0;
@@ -439,11 +426,17 @@ void read_gltf(const ReadContext& ctx, MeshBuilder& out, bool binary) {
     }
   }
 
+  return roots;
+}
+
+// Depth-first in document order, parents before children, adding every mesh's primitives in
+// world coordinates; a node met twice (the hierarchy must be a forest) is skipped, which also
+// stops cycles.
+void add_nodes(const ReadContext& ctx, const tinygltf::Model& model, const std::vector<int>& roots,
+               MeshBuilder& out) {
   GltfState st;
   std::vector<char> visited(model.nodes.size(), 0);
   std::size_t repeated_nodes = 0;
-  // Depth-first in document order, parents before children; a node met twice (the hierarchy
-  // must be a forest) is skipped, which also stops cycles.
   std::vector<std::pair<int, Eigen::Matrix4d>> stack;
   for (auto r = roots.rbegin(); r != roots.rend(); ++r)
     stack.emplace_back(*r, Eigen::Matrix4d::Identity());
@@ -480,6 +473,28 @@ void read_gltf(const ReadContext& ctx, MeshBuilder& out, bool binary) {
   if (repeated_nodes > 0) {
     ctx.warn(std::to_string(repeated_nodes) + " glTF nodes reached twice in the hierarchy skipped");
   }
+}
+
+}  // namespace
+
+void read_gltf(const ReadContext& ctx, MeshBuilder& out, bool binary) {
+  check_container(ctx, binary);
+  const std::string_view d = ctx.data;
+  tinygltf::TinyGLTF loader;
+  FsPolicy policy{!ctx.base_dir.empty()};
+  loader.SetFsCallbacks({&fs_file_exists, &fs_expand, &fs_read, &fs_write, &policy});
+  loader.SetImageLoader(&skip_image, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const std::string base = ctx.base_dir.string();
+  const bool ok =
+      binary ? loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                           reinterpret_cast<const unsigned char*>(d.data()),
+                                           static_cast<unsigned int>(d.size()), base)
+             : loader.LoadASCIIFromString(&model, &err, &warn, d.data(),
+                                          static_cast<unsigned int>(d.size()), base);
+  if (!ok) ctx.fail("cannot load glTF: " + one_line(err.empty() ? warn : err));
+  add_nodes(ctx, model, root_nodes(ctx, model), out);
 }
 
 }  // namespace ws::io_detail

@@ -42,11 +42,17 @@ bool is_off_keyword(std::string_view k, bool& unsupported) {
 
 }  // namespace
 
-void read_off(const ReadContext& ctx, MeshBuilder& out) {
+namespace {
+
+struct OffCounts {
+  std::uint64_t vertices = 0, faces = 0;
+};
+
+// The OFF keyword and the counts line, checked against what the rest of the file can hold.
+OffCounts read_off_header(const ReadContext& ctx, LineReader& lines) {
   if (const std::size_t bad = find_binary_byte(ctx.data); bad != std::string_view::npos) {
     ctx.fail_at_byte(bad, "content does not look like OFF text (binary data)");
   }
-  LineReader lines(ctx.data);
   std::vector<std::string_view> tok;
   if (!next_record(lines, tok)) ctx.fail("content does not look like OFF (no OFF header)");
   bool unsupported = false;
@@ -86,6 +92,12 @@ void read_off(const ReadContext& ctx, MeshBuilder& out) {
   if (nv > std::uint64_t(std::numeric_limits<int>::max()))
     ctx.fail_at_line(counts_line, "too many vertices");
 
+  return {nv, nf};
+}
+
+void read_off_vertices(const ReadContext& ctx, LineReader& lines, std::uint64_t nv,
+                       MeshBuilder& out) {
+  std::vector<std::string_view> tok;
   out.xyz.reserve(3 * nv);
   for (std::uint64_t i = 0; i < nv; ++i) {
     if (!next_record(lines, tok)) {
@@ -104,6 +116,12 @@ void read_off(const ReadContext& ctx, MeshBuilder& out) {
     out.add_vertex(xyz[0], xyz[1], xyz[2]);
   }
 
+}
+
+// Faces of any size, fanned into triangles; faces of fewer than three corners are skipped.
+void read_off_faces(const ReadContext& ctx, LineReader& lines, std::uint64_t nv, std::uint64_t nf,
+                    MeshBuilder& out) {
+  std::vector<std::string_view> tok;
   out.tri.reserve(nf);
   std::vector<int> corners;
   std::uint64_t triangles = 0, short_faces = 0;
@@ -143,6 +161,15 @@ void read_off(const ReadContext& ctx, MeshBuilder& out) {
   if (short_faces > 0) {
     ctx.warn(std::to_string(short_faces) + " faces with fewer than 3 corners skipped");
   }
+}
+
+}  // namespace
+
+void read_off(const ReadContext& ctx, MeshBuilder& out) {
+  LineReader lines(ctx.data);
+  const OffCounts counts = read_off_header(ctx, lines);
+  read_off_vertices(ctx, lines, counts.vertices, out);
+  read_off_faces(ctx, lines, counts.vertices, counts.faces, out);
 }
 
 std::string off_contents(const TriMesh& mesh) {
