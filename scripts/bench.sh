@@ -28,6 +28,9 @@ if [ -f "$MODELS/nefertiti_49971v.obj" ]; then
   scripts/compare_cgal_heat.sh "$OUT/nefertiti_200k.obj" 20 1 > "$OUT/whole_process_200k.json"
   echo "bench: wiresculpt generate (and the tour baseline, and CGAL's 100 queries at 50k)"
   scripts/bench_generate.sh "$OUT" "$MODELS"/*.obj "$OUT/nefertiti_200k.obj" > "$OUT/generate.json"
+  echo "bench: the live engine (wiresculpt serve) against a cold generate"
+  python3 scripts/bench_serve.py "$OUT/serve.json" "$MODELS/nefertiti_49971v.obj" \
+    "$OUT/nefertiti_200k.obj" --repetitions 3 > /dev/null
   rm -f "$OUT/nefertiti_200k.obj"
 else
   echo "bench: $MODELS/nefertiti_49971v.obj not found; skipping the whole-process comparison"

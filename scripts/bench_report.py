@@ -122,6 +122,25 @@ if os.path.exists(gen_path):
                   f"{g:.2f} s against CGAL's 100 queries {c:.2f} s (whole process, same run): "
                   f"ratio {g / c:.2f} ({'met' if g <= c else 'missed'}).\n")
 
+sv = os.path.join(out_dir, "serve.json")
+if os.path.exists(sv):
+    r = json.load(open(sv))
+    cold = r["cold_generate_s"]
+    print("## The live engine: answers of `wiresculpt serve` against a cold `generate`\n")
+    print(f"{r['model']} ({r['input_vertices']} vertices, {r['working_vertices']} working), "
+          f"median of {r['repetitions']} runs; the cold `wiresculpt generate` of the same options "
+          f"in the same run takes {cold:.2f} s. Times are as the client waits for the answer "
+          "(pipes included).\n")
+    print("| request | median | share of a cold generate |")
+    print("|---|---|---|")
+    for key, secs in r["answers_s"].items():
+        print(f"| {key} | {secs * 1000:.0f} ms | {secs / cold:.1%} |")
+    print()
+    if "memory" in r:
+        m = r["memory"]
+        print(f"Peak memory of a session on {m['model']} ({m['input_vertices']} vertices) after "
+              f"open, generate and select: {m['peak_rss_mib']:.0f} MiB.\n")
+
 for f in sorted(os.listdir(out_dir)):
     if not f.endswith("_bench.json"):
         continue

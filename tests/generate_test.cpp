@@ -110,6 +110,10 @@ void expect_valid_candidates(const GenRun& r, const TriMesh& input) {
     EXPECT_GT(c.metrics.wire_length, 0.0);
     EXPECT_GE(c.metrics.feature_coverage, 0.0);
     EXPECT_LE(c.metrics.feature_coverage, 1.0);
+    // One view: its coverage is the whole coverage.
+    ASSERT_EQ(c.metrics.view_coverage.size(), r.result.features.views.size());
+    if (c.metrics.view_coverage.size() == 1)
+      EXPECT_NEAR(c.metrics.view_coverage[0], c.metrics.feature_coverage, 1e-12);
     EXPECT_GE(c.metrics.redundancy, 0.0);
     EXPECT_LE(c.metrics.redundancy, 1.0);
     EXPECT_NEAR(c.energy.E, c.energy.Ec + 1.0 * c.energy.Er, 1e-12);

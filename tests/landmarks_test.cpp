@@ -1,5 +1,6 @@
-// Landmark sites (landmarks/landmarks.h): extremities of procedural shapes with known tips, the
-// obvious extremities of the shared models, determinism, and the user edits and refusals.
+// Landmark sites (landmarks/landmarks.h): extremities of procedural shapes with known tips (bumpy
+// spheres, animals and figures), no crowd on shapes without extremities (sphere, torus), the
+// hand-labelled extremities of the shared models, determinism, and the user edits and refusals.
 #include "wiresculpt/landmarks/landmarks.h"
 
 #include <gtest/gtest.h>
@@ -7,10 +8,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "support/implicit_shapes.h"
 #include "support/models.h"
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/geometry/heat_geodesics.h"
@@ -132,17 +137,18 @@ TEST(Landmarks, EllipsoidSitesAreTheEndsOfTheLongAxis) {
     EXPECT_LT(distance_to_nearest_site(set, Vec3(2, 0, 0)), 2.0 * h);
     EXPECT_LT(distance_to_nearest_site(set, Vec3(-2, 0, 0)), 2.0 * h);
   };
-  // The ends of a 2:1 ellipsoid are blunt: their prominence (about 0.045) is below the default
-  // max_val, so with the defaults they come in as the farthest-point fill-ins, which are the
-  // ends of the long axis as well.
+  // The ends of a 2:1 ellipsoid are blunt: their prominence (about 0.045) and the drop to their
+  // ball's rim (about 0.026) are below the default max_val, and the surface within the ball
+  // turns by less than a tenth of a cap (about 0.08), so with the defaults they come in as the
+  // farthest-point fill-ins, which are the ends of the long axis as well.
   expect_ends(detect_landmarks(mesh));
   // A lower threshold finds them as extremities.
   LandmarkOptions options;
   options.min_count = 0;
-  options.max_val = 0.03;
+  options.max_val = 0.02;
   const LandmarkSet detected = detect_landmarks(mesh, options);
   expect_ends(detected);
-  for (const Landmark& l : detected.sites) EXPECT_GT(l.prominence, 0.03);
+  for (const Landmark& l : detected.sites) EXPECT_GT(l.prominence, 0.02);
 }
 
 TEST(Landmarks, ConcaveCandidatesAreSkipped) {
@@ -313,83 +319,100 @@ TEST(Landmarks, ApplyEditsRemovesByOriginalIndexThenAdds) {
   EXPECT_THROW(apply_edits(set, mesh, edits), OptionError);
 }
 
-// ---- Shared models ---------------------------------------------------------------------------
+// ---- Shapes without extremities ------------------------------------------------------------
 
-// Reads, repairs and remeshes a model as the pipeline does: the landmark stage runs on the
-// default working mesh.
-TriMesh working_mesh_of(const std::filesystem::path& path) {
+// A torus has no extremities: its extremity field is a ridge along the outer equator, whose
+// ripples (left by the field's finite samples) are ball maxima that neither fall away on every
+// side nor cap the surface. Bound: at most 4 detected sites. Measured: none on the shared torus
+// and on a thin one (8 before the ridge test), 4 on a fat one (as before), where the farthest
+// points of samples that mirror each other meet on the torus's equator, as a blunt end's would.
+TEST(Landmarks, TorusHasNoCrowdOfSites) {
+  constexpr std::size_t kAtMost = 4;
+  LandmarkOptions none;
+  none.min_count = 0;
+  for (const auto& [R, r] : {std::pair{1.0, 0.25}, std::pair{1.0, 0.5}}) {
+    const TriMesh mesh = shapes::torus(160, static_cast<int>(160 * r), R, r);
+    EXPECT_LE(detect_landmarks(mesh, none).sites.size(), kAtMost) << "torus " << R << ", " << r;
+  }
+  WS_REQUIRE_SHARED_MODEL(path, "torus_genus1_2304v.obj");
   const ReadResult read = read_mesh(path);
-  return make_working_mesh(repair_mesh(read.mesh, path.string()).mesh).mesh;
+  const TriMesh working = make_working_mesh(repair_mesh(read.mesh, path.string()).mesh).mesh;
+  EXPECT_LE(detect_landmarks(working, none).sites.size(), kAtMost);
 }
 
-// Deterministic k-means (farthest-point start from the first point, a few Lloyd steps) for
-// placing expected extremities such as "the lowest points of each leg".
-std::vector<Vec3> cluster_centres(const std::vector<Vec3>& points, int k) {
-  std::vector<Vec3> centres = {points.front()};
-  while (static_cast<int>(centres.size()) < k) {
-    const Vec3* far = nullptr;
-    double far_d = -1.0;
-    for (const Vec3& p : points) {
-      double d = std::numeric_limits<double>::infinity();
-      for (const Vec3& c : centres) d = std::min(d, (p - c).norm());
-      if (d > far_d) {
-        far_d = d;
-        far = &p;
-      }
-    }
-    centres.push_back(*far);
-  }
-  for (int iter = 0; iter < 10; ++iter) {
-    std::vector<Vec3> sum(k, Vec3::Zero());
-    std::vector<int> count(k, 0);
-    for (const Vec3& p : points) {
-      int best = 0;
-      for (int c = 1; c < k; ++c)
-        if ((p - centres[c]).norm() < (p - centres[best]).norm()) best = c;
-      sum[best] += p;
-      ++count[best];
-    }
-    for (int c = 0; c < k; ++c)
-      if (count[c] > 0) centres[c] = sum[c] / count[c];
-  }
-  return centres;
-}
+// ---- Procedural animals ----------------------------------------------------------------------
 
-// The vertices of `m` selected by `keep`, as points.
-template <class Keep>
-std::vector<Vec3> points_where(const TriMesh& m, Keep keep) {
-  std::vector<Vec3> out;
-  for (int i = 0; i < m.num_vertices(); ++i)
-    if (keep(m.vertex(i))) out.push_back(m.vertex(i));
-  return out;
-}
-
-// The lowest `fraction` of the vertices along axis `axis` (sign -1) or the highest (sign +1).
-std::vector<Vec3> extreme_band(const TriMesh& m, int axis, double sign, double fraction) {
-  std::vector<Vec3> pts = points_where(m, [](const Vec3&) { return true; });
-  std::sort(pts.begin(), pts.end(),
-            [&](const Vec3& a, const Vec3& b) { return sign * a[axis] > sign * b[axis]; });
-  pts.resize(std::max<std::size_t>(1, static_cast<std::size_t>(fraction * pts.size())));
-  return pts;
-}
-
-template <class Score>
-Vec3 argmax_vertex(const TriMesh& m, Score score) {
-  int best = 0;
-  for (int i = 1; i < m.num_vertices(); ++i)
-    if (score(m.vertex(i)) > score(m.vertex(best))) best = i;
-  return m.vertex(best);
-}
-
-struct Expected {
-  std::string what;
-  Vec3 position;
+struct AnimalCase {
+  std::string name;
+  test::ImplicitShape shape;
+  double cell;  // marching-tetrahedra cell, model units
 };
 
-// Every expected extremity has a site within 8% of the bounding-box diagonal (the acceptance
-// criterion of issue 3); the detection is deterministic (a second run gives the same sites).
-LandmarkSet check_model(const std::string& file, const std::vector<Expected>& expected,
-                        const TriMesh& mesh) {
+class LandmarksAnimals : public ::testing::TestWithParam<int> {
+ public:
+  static std::vector<AnimalCase> cases() {
+    return {{"quadruped", test::quadruped(0.12), 0.02},
+            {"quadruped with thin legs", test::quadruped(0.04), 0.012},
+            {"quadruped with short ears", test::quadruped(0.12, 0.1), 0.02},
+            {"standing figure", test::standing_figure(0.08), 0.02},
+            {"standing figure, thin arms near the hips", test::standing_figure(0.04, 0.04), 0.015},
+            {"sitting animal", test::sitting_animal(0.18), 0.02},
+            {"sitting animal with short ears", test::sitting_animal(0.1), 0.02},
+            {"fish", test::fish(), 0.02}};
+  }
+};
+
+// Every tip of the shape's legs, ears, tails, hands, feet, fins has a site within 8% of the
+// diagonal, and there is no crowd of others (at most 5 more sites than tips).
+TEST_P(LandmarksAnimals, EveryTipHasASite) {
+  const AnimalCase c = cases()[GetParam()];
+  const TriMesh mesh = test::mesh_implicit(c.shape, c.cell);
+  const double diag = bounding_box(mesh.V).diagonal();
+  const LandmarkSet set = detect_landmarks(mesh);
+  for (const auto& [tip, p] : c.shape.tips)
+    EXPECT_LT(distance_to_nearest_site(set, p), 0.08 * diag) << c.name << ": " << tip;
+  EXPECT_LE(set.sites.size(), c.shape.tips.size() + 5) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Landmarks, LandmarksAnimals,
+                         ::testing::Range(0, static_cast<int>(LandmarksAnimals::cases().size())));
+
+// ---- Shared models ---------------------------------------------------------------------------
+
+// The extremities labelled by hand on the shared models (tests/data/extremities.txt, which says
+// how they were labelled): model file, label, kind (tip or part), position.
+struct Label {
+  std::string model, name, kind;
+  Vec3 position = Vec3::Zero();
+};
+
+std::vector<Label> read_labels() {
+  std::ifstream in(std::filesystem::path(WS_TEST_DATA_DIR) / "extremities.txt");
+  std::vector<Label> labels;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    Label l;
+    fields >> l.model >> l.name >> l.kind >> l.position.x() >> l.position.y() >> l.position.z();
+    if (fields) labels.push_back(l);
+  }
+  return labels;
+}
+
+class LandmarksLabelled : public ::testing::TestWithParam<const char*> {};
+
+// Every labelled tip has a site within 8% of the bounding-box diagonal (parts without a tip are
+// not required, see the data file); there is no crowd of other sites (at most 5 more than
+// labels); the detection is deterministic.
+TEST_P(LandmarksLabelled, EveryLabelledTipHasASite) {
+  const std::string file = GetParam();
+  WS_REQUIRE_SHARED_MODEL(path, file);
+  std::vector<Label> labels = read_labels();
+  std::erase_if(labels, [&](const Label& l) { return l.model != file; });
+  ASSERT_FALSE(labels.empty()) << "no labels for " << file;
+  const ReadResult read = read_mesh(path);
+  const TriMesh mesh = make_working_mesh(repair_mesh(read.mesh, path.string()).mesh).mesh;
   const double diag = bounding_box(mesh.V).diagonal();
   const HeatGeodesics heat(mesh);
   const LandmarkSet set = detect_landmarks(mesh, {}, {}, &heat);
@@ -397,79 +420,21 @@ LandmarkSet check_model(const std::string& file, const std::vector<Expected>& ex
   for (const Landmark& l : set.sites)
     sites += "\n  " + std::to_string(l.vertex) + ": " + std::to_string(l.position.x()) + " " +
              std::to_string(l.position.y()) + " " + std::to_string(l.position.z());
-  for (const Expected& e : expected)
-    EXPECT_LT(distance_to_nearest_site(set, e.position), 0.08 * diag)
-        << file << ": no site near the " << e.what << " at " << e.position.transpose()
-        << "; sites:" << sites;
-  // Not a flood of sites either (feet and paws are not all listed as expected).
-  EXPECT_LE(set.sites.size(), expected.size() + 5) << file << sites;
+  for (const Label& l : labels)
+    if (l.kind == "tip")
+      EXPECT_LT(distance_to_nearest_site(set, l.position), 0.08 * diag)
+          << file << ": no site near the " << l.name << " at " << l.position.transpose()
+          << "; sites:" << sites;
+  EXPECT_LE(set.sites.size(), labels.size() + 5) << file << sites;
   EXPECT_EQ(site_vertices(detect_landmarks(mesh, {}, {}, &heat)), site_vertices(set)) << file;
-  return set;
 }
 
-TEST(LandmarksModels, Spot) {
-  WS_REQUIRE_SHARED_MODEL(path, "spot_2930v.obj");
-  const TriMesh m = working_mesh_of(path);
-  std::vector<Expected> e;
-  for (const Vec3& c : cluster_centres(extreme_band(m, 1, -1.0, 0.02), 4)) e.push_back({"hoof", c});
-  for (const Vec3& c : cluster_centres(extreme_band(m, 1, +1.0, 0.01), 2)) e.push_back({"horn", c});
-  e.push_back({"left ear", argmax_vertex(m, [](const Vec3& p) { return -p.x(); })});
-  e.push_back({"right ear", argmax_vertex(m, [](const Vec3& p) { return p.x(); })});
-  e.push_back({"muzzle", argmax_vertex(m, [](const Vec3& p) { return -p.z(); })});
-  e.push_back({"tail", argmax_vertex(m, [](const Vec3& p) { return p.z(); })});
-  check_model("spot", e, m);
-}
-
-TEST(LandmarksModels, Cat) {
-  WS_REQUIRE_SHARED_MODEL(path, "cat_7949v.obj");
-  const TriMesh m = working_mesh_of(path);  // stretching, head toward -x, tail up
-  std::vector<Expected> e;
-  e.push_back({"tail", argmax_vertex(m, [](const Vec3& p) { return p.y(); })});
-  e.push_back({"front paws", argmax_vertex(m, [](const Vec3& p) { return -p.x(); })});
-  const std::vector<Vec3> hind =
-      points_where(m, [](const Vec3& p) { return p.x() > 0.5 && p.y() < 0.05; });
-  for (const Vec3& c : cluster_centres(hind, 2)) e.push_back({"hind paw", c});
-  e.push_back(
-      {"face", argmax_vertex(m, [](const Vec3& p) { return p.y() > 0.6 ? -p.x() : -1e9; })});
-  e.push_back({"ear", argmax_vertex(m, [](const Vec3& p) { return p.x() < 0 ? p.y() : -1e9; })});
-  e.push_back(
-      {"other ear", argmax_vertex(m, [](const Vec3& p) { return p.x() < 0 ? -p.z() : -1e9; })});
-  check_model("cat", e, m);
-}
-
-TEST(LandmarksModels, Penguin) {
-  WS_REQUIRE_SHARED_MODEL(path, "penguin_3362v.obj");
-  const TriMesh m = working_mesh_of(path);  // y up, beak toward +z
-  std::vector<Expected> e;
-  e.push_back({"head", argmax_vertex(m, [](const Vec3& p) { return p.y(); })});
-  e.push_back({"beak", argmax_vertex(m, [](const Vec3& p) { return p.y() > 0.5 ? p.z() : -1e9; })});
-  e.push_back({"tail", argmax_vertex(m, [](const Vec3& p) { return -p.z(); })});
-  e.push_back({"left flipper",
-               argmax_vertex(m, [](const Vec3& p) { return p.x() < -0.75 ? -p.y() : -1e9; })});
-  e.push_back({"right flipper",
-               argmax_vertex(m, [](const Vec3& p) { return p.x() > 0.75 ? -p.y() : -1e9; })});
-  const LandmarkSet set = check_model("penguin", e, m);
-  // The feet are wide flat pads (wider than the 8% tolerance), so no single tip point stands
-  // for them: each foot must carry a site somewhere on it (below the body, y < -1.45).
-  for (double side : {-1.0, 1.0}) {
-    EXPECT_TRUE(std::any_of(
-        set.sites.begin(), set.sites.end(),
-        [&](const Landmark& l) { return l.position.y() < -1.45 && side * l.position.x() > 0.0; }))
-        << "no site on the foot at x " << (side < 0 ? "< 0" : "> 0");
-  }
-}
-
-TEST(LandmarksModels, Bunny) {
-  WS_REQUIRE_SHARED_MODEL(path, "bunny_closed_3301v.obj");
-  const TriMesh m = working_mesh_of(path);  // y up, facing about (-1, 0, 1)
-  std::vector<Expected> e;
-  e.push_back({"ear", argmax_vertex(m, [](const Vec3& p) { return p.y(); })});
-  e.push_back(
-      {"other ear", argmax_vertex(m, [](const Vec3& p) { return p.z() < -0.4 ? p.y() : -1e9; })});
-  e.push_back({"tail", argmax_vertex(m, [](const Vec3& p) { return p.x(); })});
-  e.push_back({"nose", argmax_vertex(m, [](const Vec3& p) { return p.z() - p.x(); })});
-  check_model("bunny", e, m);
-}
+INSTANTIATE_TEST_SUITE_P(Landmarks, LandmarksLabelled,
+                         ::testing::Values("spot_2930v.obj", "spot_low_829v.obj", "cat_7949v.obj",
+                                           "bunny_closed_3301v.obj",
+                                           "stanford_bunny_open_35947v.obj", "penguin_3362v.obj",
+                                           "skull_genus2_5154v.obj", "blub_fish_10786v.obj",
+                                           "nefertiti_49971v.obj"));
 
 }  // namespace
 }  // namespace ws

@@ -96,6 +96,23 @@ TEST(View, ParsingRefusesUnknownViews) {
   EXPECT_THROW(make_view(parse_view("front"), Vec3::Zero(), 1.0, cam), OptionError);
 }
 
+TEST(View, AutoIsADirectionStillToBeChosen) {
+  for (const char* text : {"auto", " Auto "}) {
+    const ViewDirection d = parse_view(text);
+    EXPECT_TRUE(d.automatic) << text;
+    EXPECT_EQ(d.name, "auto");
+    EXPECT_EQ(d.azimuth_deg, 0.0);  // the angles of front until chosen
+    EXPECT_EQ(d.elevation_deg, 0.0);
+  }
+  EXPECT_FALSE(parse_view("front").automatic);
+  EXPECT_FALSE(parse_view("30,15").automatic);
+  // A view keeps the direction it was made from, so a chosen view can be named again.
+  const View v = make_view(parse_view("-135,35.26"), Vec3::Zero(), 1.0);
+  EXPECT_EQ(v.angles.name, "-135,35.26");
+  EXPECT_EQ(v.angles.azimuth_deg, -135.0);
+  EXPECT_EQ(v.angles.elevation_deg, 35.26);
+}
+
 TEST(View, BoundingSphereFillsTheImage) {
   // Points on a sphere about c: the largest image radius is 1 (perspective: the tangent cone's
   // half angle is fov / 2; orthographic: the image spans the radius).

@@ -46,6 +46,14 @@ void print_table(const Session& session, const std::filesystem::path& dir) {
   }
   std::printf("(l = mean edge length of the working mesh, %.4g model units)\n",
               session.mean_edge_length());
+  const std::vector<ViewDirection>& asked = session.params().generate.features.views;
+  const std::vector<ViewDirection> views = session.resolved_views();
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    const bool chosen = v < asked.size() && asked[v].automatic;
+    std::printf("view %zu: %s (azimuth %.0f, elevation %.0f)%s\n", v + 1, views[v].name.c_str(),
+                views[v].azimuth_deg, views[v].elevation_deg,
+                chosen ? ", chosen by --view auto; params.json keeps it" : "");
+  }
   std::printf(
       "wrote %s: candidates.json, candidate_NN.obj/.svg, overview.svg, params.json, "
       "timings.json\nlook at %s\n",

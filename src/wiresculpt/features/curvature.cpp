@@ -7,6 +7,7 @@
 #include <string>
 
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/mesh/surface_graph.h"
 
 namespace ws {
 
@@ -103,34 +104,20 @@ FaceFrame face_frame(const TriMesh& mesh, int f) {
   return fr;
 }
 
-// One-ring neighbours of every vertex in compressed rows (each neighbour once).
+// One-ring neighbours of every vertex (the surface graph's, sorted by index) in compressed rows,
+// so that per-neighbour data (ring_transports) can be stored aligned with them.
 struct Rings {
   std::vector<int> offset;  // #V + 1
   std::vector<int> nbr;
 };
 
 Rings one_rings(const TriMesh& mesh) {
-  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
-  std::vector<int> count(nv + 1, 0);
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) count[mesh.F(f, k) + 1] += 2;
-  for (int i = 0; i < nv; ++i) count[i + 1] += count[i];
-  std::vector<int> all(count[nv]);
-  std::vector<int> fill(count.begin(), count.end() - 1);
-  for (int f = 0; f < nf; ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const int i = mesh.F(f, k);
-      all[fill[i]++] = mesh.F(f, (k + 1) % 3);
-      all[fill[i]++] = mesh.F(f, (k + 2) % 3);
-    }
-  }
+  const SurfaceGraph graph(mesh);
   Rings r;
-  r.offset.assign(nv + 1, 0);
-  r.nbr.reserve(all.size() / 2 + nv);
-  for (int i = 0; i < nv; ++i) {
-    auto first = all.begin() + count[i], last = all.begin() + count[i + 1];
-    std::sort(first, last);
-    r.nbr.insert(r.nbr.end(), first, std::unique(first, last));
+  r.offset.assign(mesh.num_vertices() + 1, 0);
+  for (int i = 0; i < mesh.num_vertices(); ++i) {
+    const auto nb = graph.neighbors(i);
+    r.nbr.insert(r.nbr.end(), nb.begin(), nb.end());
     r.offset[i + 1] = static_cast<int>(r.nbr.size());
   }
   return r;
@@ -217,53 +204,57 @@ double curvature_derivative(const Curvature& c, int i, const Vec3& x) {
   return cubic_form(c.dcurv.row(i).transpose(), u, u, u);
 }
 
-Curvature compute_curvature(const TriMesh& mesh, const CurvatureOptions& options) {
-  if (!std::isfinite(options.smoothing) || options.smoothing < 0.0)
-    throw OptionError(
-        "curvature option smoothing must be a finite number >= 0 (in mean edge "
-        "lengths), got " +
-        std::to_string(options.smoothing));
-  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
-  const int passes = smoothing_passes(options.smoothing);
-  Rings rings;
-  if (passes > 0) rings = one_rings(mesh);
-  Curvature out;
-  out.normal = max_vertex_normals(mesh);
-  out.feature_size = feature_size(mesh);
-  const Eigen::MatrixX3d W = corner_areas(mesh);
+namespace {
 
-  // Initial vertex frames (pu, pv): pu along an incident edge projected into the tangent plane.
-  Eigen::MatrixX3d pu = Eigen::MatrixX3d::Zero(nv, 3), pv = Eigen::MatrixX3d::Zero(nv, 3);
+// Initial vertex frames (pu, pv): pu along an incident edge projected into the tangent plane;
+// isolated or fully degenerate vertices get any orthonormal frame (normal z if they have none).
+struct VertexFrames {
+  Eigen::MatrixX3d pu, pv;
+};
+
+VertexFrames initial_frames(const TriMesh& mesh, const Eigen::MatrixX3d& normal) {
+  const int nv = mesh.num_vertices();
+  VertexFrames fr{Eigen::MatrixX3d::Zero(nv, 3), Eigen::MatrixX3d::Zero(nv, 3)};
   std::vector<char> has_frame(nv, 0);
-  for (int f = 0; f < nf; ++f) {
+  for (int f = 0; f < mesh.num_faces(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const int i = mesh.F(f, k);
       if (has_frame[i]) continue;
-      const Vec3 n = out.normal.row(i).transpose();
+      const Vec3 n = normal.row(i).transpose();
       Vec3 e = mesh.vertex(mesh.F(f, (k + 1) % 3)) - mesh.vertex(i);
       e -= n * n.dot(e);
       if (!(e.norm() > 0.0) || !(n.norm() > 0.0)) continue;
       e.normalize();
-      pu.row(i) = e.transpose();
-      pv.row(i) = n.cross(e).transpose();
+      fr.pu.row(i) = e.transpose();
+      fr.pv.row(i) = n.cross(e).transpose();
       has_frame[i] = 1;
     }
   }
   for (int i = 0; i < nv; ++i) {
     if (has_frame[i]) continue;
-    // Isolated or fully degenerate vertex: any orthonormal frame (normal z if it has none).
-    Vec3 n = out.normal.row(i).transpose();
+    Vec3 n = normal.row(i).transpose();
     if (!(n.norm() > 0.0)) n = Vec3::UnitZ();
     const Vec3 a = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
     const Vec3 u = (a - n * n.dot(a)).normalized();
-    pu.row(i) = u.transpose();
-    pv.row(i) = n.cross(u).transpose();
+    fr.pu.row(i) = u.transpose();
+    fr.pv.row(i) = n.cross(u).transpose();
   }
+  return fr;
+}
 
-  // Pass 1: second fundamental form per face, accumulated into the vertex frames.
-  std::vector<FaceFrame> frames(nf);
-  Eigen::MatrixX3d acc = Eigen::MatrixX3d::Zero(nv, 3);  // (e, f, g) in (pu, pv)
-  Eigen::VectorXd wsum = Eigen::VectorXd::Zero(nv);
+// Pass 1: the second fundamental form of each face, fitted to the normals' differences along its
+// edges, accumulated into the vertex frames with the corner weights W. `acc` holds the weighted
+// sums (e, f, g) in (pu, pv), `wsum` the weights.
+struct TensorSums {
+  Eigen::MatrixX3d acc;
+  Eigen::VectorXd wsum;
+};
+
+TensorSums face_tensors(const TriMesh& mesh, const Eigen::MatrixX3d& normal, const VertexFrames& vf,
+                        const Eigen::MatrixX3d& W, std::vector<FaceFrame>& frames) {
+  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
+  TensorSums t{Eigen::MatrixX3d::Zero(nv, 3), Eigen::VectorXd::Zero(nv)};
+  frames.resize(nf);
   for (int f = 0; f < nf; ++f) {
     const FaceFrame fr = face_frame(mesh, f);
     frames[f] = fr;
@@ -273,7 +264,7 @@ Curvature compute_curvature(const TriMesh& mesh, const CurvatureOptions& options
     for (int k = 0; k < 3; ++k) {
       const int ia = mesh.F(f, (k + 1) % 3), ib = mesh.F(f, (k + 2) % 3);
       const Vec3 e = mesh.vertex(ib) - mesh.vertex(ia);
-      const Vec3 dn = (out.normal.row(ib) - out.normal.row(ia)).transpose();
+      const Vec3 dn = (normal.row(ib) - normal.row(ia)).transpose();
       const double eu = e.dot(fr.t), ev = e.dot(fr.b);
       const Eigen::Vector3d r1(eu, ev, 0.0), r2(0.0, eu, ev);
       A += r1 * r1.transpose() + r2 * r2.transpose();
@@ -283,54 +274,66 @@ Curvature compute_curvature(const TriMesh& mesh, const CurvatureOptions& options
     if (!efg.allFinite()) continue;
     for (int k = 0; k < 3; ++k) {
       const int i = mesh.F(f, k);
-      const Vec3 n = out.normal.row(i).transpose();
-      const Vec3 u = rotate_between(n, fr.n, pu.row(i).transpose());
-      const Vec3 v = rotate_between(n, fr.n, pv.row(i).transpose());
+      const Vec3 n = normal.row(i).transpose();
+      const Vec3 u = rotate_between(n, fr.n, vf.pu.row(i).transpose());
+      const Vec3 v = rotate_between(n, fr.n, vf.pv.row(i).transpose());
       const double u1 = u.dot(fr.t), u2 = u.dot(fr.b), v1 = v.dot(fr.t), v2 = v.dot(fr.b);
       const double w = W(f, k);
-      acc(i, 0) += w * (efg[0] * u1 * u1 + 2.0 * efg[1] * u1 * u2 + efg[2] * u2 * u2);
-      acc(i, 1) += w * (efg[0] * u1 * v1 + efg[1] * (u1 * v2 + u2 * v1) + efg[2] * u2 * v2);
-      acc(i, 2) += w * (efg[0] * v1 * v1 + 2.0 * efg[1] * v1 * v2 + efg[2] * v2 * v2);
-      wsum[i] += w;
+      t.acc(i, 0) += w * (efg[0] * u1 * u1 + 2.0 * efg[1] * u1 * u2 + efg[2] * u2 * u2);
+      t.acc(i, 1) += w * (efg[0] * u1 * v1 + efg[1] * (u1 * v2 + u2 * v1) + efg[2] * u2 * v2);
+      t.acc(i, 2) += w * (efg[0] * v1 * v1 + 2.0 * efg[1] * v1 * v2 + efg[2] * v2 * v2);
+      t.wsum[i] += w;
     }
   }
-  out.vertex_area = mixed_voronoi_areas(mesh);
+  return t;
+}
 
-  if (passes > 0) {
-    const std::vector<Eigen::Matrix2d> R = ring_transports(rings, out.normal, pu, pv);
-    Eigen::MatrixX3d T(nv, 3);
-    for (int i = 0; i < nv; ++i)
-      T.row(i) =
-          wsum[i] > 0.0 ? Eigen::RowVector3d(acc.row(i) / wsum[i]) : Eigen::RowVector3d::Zero();
-    smooth_tensors<2>(rings, R, T, passes);
-    for (int i = 0; i < nv; ++i) acc.row(i) = T.row(i) * wsum[i];  // weighted sums again
-  }
+// Smooths the averaged tensors (acc / wsum) over the one-rings and stores the weighted sums back.
+void smooth_second_order(const Rings& rings, const Eigen::MatrixX3d& normal, const VertexFrames& vf,
+                         int passes, TensorSums& t) {
+  const int nv = static_cast<int>(t.wsum.size());
+  const std::vector<Eigen::Matrix2d> R = ring_transports(rings, normal, vf.pu, vf.pv);
+  Eigen::MatrixX3d T(nv, 3);
+  for (int i = 0; i < nv; ++i)
+    T.row(i) =
+        t.wsum[i] > 0.0 ? Eigen::RowVector3d(t.acc.row(i) / t.wsum[i]) : Eigen::RowVector3d::Zero();
+  smooth_tensors<2>(rings, R, T, passes);
+  for (int i = 0; i < nv; ++i) t.acc.row(i) = T.row(i) * t.wsum[i];  // weighted sums again
+}
 
+// Principal curvatures and directions from the averaged tensor of every vertex.
+void principal_curvatures(const TensorSums& t, const VertexFrames& vf, Curvature& out) {
+  const int nv = static_cast<int>(t.wsum.size());
   out.k1.resize(nv);
   out.k2.resize(nv);
   out.dir1.resize(nv, 3);
   out.dir2.resize(nv, 3);
   for (int i = 0; i < nv; ++i) {
     double e = 0.0, f = 0.0, g = 0.0;
-    if (wsum[i] > 0.0) {
-      e = acc(i, 0) / wsum[i];
-      f = acc(i, 1) / wsum[i];
-      g = acc(i, 2) / wsum[i];
+    if (t.wsum[i] > 0.0) {
+      e = t.acc(i, 0) / t.wsum[i];
+      f = t.acc(i, 1) / t.wsum[i];
+      g = t.acc(i, 2) / t.wsum[i];
     }
     const double mean = 0.5 * (e + g), half_diff = 0.5 * (e - g);
     const double r = std::hypot(half_diff, f);
     out.k1[i] = mean + r;
     out.k2[i] = mean - r;
     const double theta = 0.5 * std::atan2(2.0 * f, e - g);
-    const Vec3 u = pu.row(i).transpose(), v = pv.row(i).transpose();
+    const Vec3 u = vf.pu.row(i).transpose(), v = vf.pv.row(i).transpose();
     const Vec3 d1 = std::cos(theta) * u + std::sin(theta) * v;
     out.dir1.row(i) = d1.transpose();
     out.dir2.row(i) = (u.cross(v)).cross(d1).transpose();
   }
+}
 
-  // Pass 2: derivative tensor from differences of the vertex tensors along the edges.
+// Pass 2: the derivative tensor of each face from the differences of the vertex tensors along its
+// edges, averaged into the vertices (in their principal frames) with the corner weights.
+void derivative_tensors(const TriMesh& mesh, const std::vector<FaceFrame>& frames,
+                        const Eigen::MatrixX3d& W, const Eigen::VectorXd& wsum, Curvature& out) {
+  const int nv = mesh.num_vertices();
   Eigen::MatrixX4d dacc = Eigen::MatrixX4d::Zero(nv, 4);
-  for (int f = 0; f < nf; ++f) {
+  for (int f = 0; f < mesh.num_faces(); ++f) {
     const FaceFrame& fr = frames[f];
     if (!fr.valid) continue;
     // Each corner's principal frame rotated into the face plane, in face coordinates.
@@ -374,6 +377,30 @@ Curvature compute_curvature(const TriMesh& mesh, const CurvatureOptions& options
   for (int i = 0; i < nv; ++i)
     out.dcurv.row(i) =
         wsum[i] > 0.0 ? Eigen::RowVector4d(dacc.row(i) / wsum[i]) : Eigen::RowVector4d::Zero();
+}
+
+}  // namespace
+
+Curvature compute_curvature(const TriMesh& mesh, const CurvatureOptions& options) {
+  if (!std::isfinite(options.smoothing) || options.smoothing < 0.0)
+    throw OptionError(
+        "curvature option smoothing must be a finite number >= 0 (in mean edge "
+        "lengths), got " +
+        std::to_string(options.smoothing));
+  const int passes = smoothing_passes(options.smoothing);
+  Rings rings;
+  if (passes > 0) rings = one_rings(mesh);
+  Curvature out;
+  out.normal = max_vertex_normals(mesh);
+  out.feature_size = feature_size(mesh);
+  const Eigen::MatrixX3d W = corner_areas(mesh);
+  const VertexFrames frames = initial_frames(mesh, out.normal);
+  std::vector<FaceFrame> face_frames;
+  TensorSums tensors = face_tensors(mesh, out.normal, frames, W, face_frames);
+  out.vertex_area = mixed_voronoi_areas(mesh);
+  if (passes > 0) smooth_second_order(rings, out.normal, frames, passes, tensors);
+  principal_curvatures(tensors, frames, out);
+  derivative_tensors(mesh, face_frames, W, tensors.wsum, out);
   if (passes > 0) {
     const std::vector<Eigen::Matrix2d> R = ring_transports(rings, out.normal, out.dir1, out.dir2);
     smooth_tensors<3>(rings, R, out.dcurv, passes);

@@ -63,6 +63,7 @@ ViewDirection parse_view(std::string_view text) {
                                         {"left", -90, 0}, {"top", 0, 90},   {"bottom", 0, -90}};
   for (const Preset& p : kPresets)
     if (name == p.name) return {p.az, p.el, p.name};
+  if (name == "auto") return {0.0, 0.0, "auto", true};
   const std::size_t comma = name.find(',');
   double az = 0.0, el = 0.0;
   if (comma != std::string::npos && parse_double(std::string_view(name).substr(0, comma), az) &&
@@ -71,11 +72,11 @@ ViewDirection parse_view(std::string_view text) {
       throw OptionError("view '" + std::string(text) + "': elevation " +
                         std::string(trim(std::string_view(name).substr(comma + 1))) +
                         " is outside [-90, 90] degrees");
-    return {az, el, std::string(trim(text))};
+    return {az, el, std::string(trim(text)), false};
   }
   throw OptionError("unknown view '" + std::string(text) +
-                    "' (expected front, back, left, right, top, bottom or AZIMUTH,ELEVATION in "
-                    "degrees, e.g. 30,15)");
+                    "' (expected front, back, left, right, top, bottom, auto or AZIMUTH,ELEVATION "
+                    "in degrees, e.g. 30,15)");
 }
 
 UpAxis parse_up_axis(std::string_view text) {
@@ -105,6 +106,7 @@ View make_view(const ViewDirection& dir, const Vec3& center, double radius,
   const double az = dir.azimuth_deg * kDeg, el = dir.elevation_deg * kDeg;
   View v;
   v.name = dir.name;
+  v.angles = dir;
   v.target = center;
   v.direction = view_direction_vector(dir, camera.up).normalized();
   v.up = (-std::sin(el) * (std::cos(az) * a.front + std::sin(az) * a.right) + std::cos(el) * a.up)

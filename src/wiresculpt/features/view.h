@@ -36,11 +36,14 @@ namespace ws {
 enum class UpAxis { kY, kZ };
 
 // A viewing direction: azimuth and elevation in degrees as described above. `name` is the preset
-// name or "AZ,EL", used in reports.
+// name or "AZ,EL", used in reports; parse_view(name) gives the direction back. `automatic` marks
+// the direction "auto" (parse_view("auto")): a direction still to be chosen for the model
+// (features/view_select.h); until then its angles are those of `front`.
 struct ViewDirection {
   double azimuth_deg = 0.0;
   double elevation_deg = 0.0;
   std::string name = "front";
+  bool automatic = false;
 };
 
 struct CameraOptions {
@@ -50,7 +53,8 @@ struct CameraOptions {
 };
 
 struct View {
-  std::string name;
+  std::string name;                // angles.name
+  ViewDirection angles;            // the azimuth, elevation and name it was made from
   Vec3 target = Vec3::Zero();      // the model's centre c
   Vec3 eye = Vec3::UnitZ();        // camera position: c + distance * direction (perspective)
   Vec3 direction = Vec3::UnitZ();  // unit, from the centre toward the camera (d above)
@@ -62,9 +66,9 @@ struct View {
   bool orthographic = false;
 };
 
-// Parses a view: a preset name (front back left right top bottom, case-insensitive) or
-// "AZIMUTH,ELEVATION" in degrees (elevation within [-90, 90]). Throws OptionError naming the
-// string otherwise.
+// Parses a view: a preset name (front back left right top bottom, case-insensitive),
+// "AZIMUTH,ELEVATION" in degrees (elevation within [-90, 90]), or "auto" (a direction to be
+// chosen for the model, see ViewDirection). Throws OptionError naming the string otherwise.
 ViewDirection parse_view(std::string_view text);
 
 // Parses "y" or "z" (the --up option); throws OptionError otherwise.

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <queue>
 #include <sstream>
@@ -18,12 +19,19 @@
 #include "wiresculpt/geometry/heat_geodesics.h"
 #include "wiresculpt/geometry/operators.h"
 #include "wiresculpt/mesh/closest_point.h"
+#include "wiresculpt/mesh/surface_graph.h"
 
 namespace ws {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::string_view kStage = "landmarks";
+// A ball maximum of a field that does not fall away on every side (a ridge of the field) still
+// counts as an extremity when the surface within the ball turns by at least this share of a full
+// cap (Gaussian curvature integrated over the ball, divided by 2 pi): a thin leg's rounded end
+// turns by about 1, a box corner by 1/4, a nose or a flat ear at the default neighbourhood by
+// 0.1-0.4, while a torus's outer equator turns by 0.04 and a sphere by 0.015.
+constexpr double kCapTurning = 0.1;
 
 // The strict order used for every "largest" in this file: larger value first, then lower index,
 // so that equal values never make the result depend on iteration order.
@@ -148,55 +156,31 @@ void check_field_samples(int samples) {
                       std::to_string(samples));
 }
 
-// Vertex adjacency in compressed rows, with edge lengths, and the boundary vertices (on an edge
-// with one face), built straight from the faces: sorting the 3F directed half-edges is cheaper
-// than a general edge topology, and this stage runs on every model.
-struct Adjacency {
-  std::vector<int> offset, neighbour;
-  std::vector<double> length;
-  std::vector<char> on_boundary;
-};
+// Boundary vertices (on an edge with one face): their cotan Laplacian also holds the boundary's
+// own curvature, which says nothing about concavity.
+std::vector<char> boundary_vertices(const TriMesh& mesh) {
+  const EdgeTopology topo(mesh);
+  std::vector<char> on_boundary(mesh.num_vertices(), 0);
+  for (int e = 0; e < topo.num_edges(); ++e)
+    if (topo.is_boundary_edge(e)) on_boundary[topo.edges[e][0]] = on_boundary[topo.edges[e][1]] = 1;
+  return on_boundary;
+}
 
-Adjacency build_adjacency(const TriMesh& mesh) {
-  const int nv = mesh.num_vertices();
-  std::vector<std::uint64_t> keys;  // undirected edge (lo, hi), once per incident face
-  keys.reserve(3 * static_cast<std::size_t>(mesh.num_faces()));
-  for (int f = 0; f < mesh.num_faces(); ++f) {
+// The angle defect 2 pi - (sum of the corner angles) per vertex: the Gaussian curvature
+// integrated over the vertex's area (Gauss-Bonnet). 0 on boundary vertices, whose defect holds
+// the boundary's own turning.
+Eigen::VectorXd angle_defects(const TriMesh& mesh, const std::vector<char>& on_boundary) {
+  Eigen::VectorXd defect = Eigen::VectorXd::Constant(mesh.num_vertices(), 2.0 * std::numbers::pi);
+  for (int f = 0; f < mesh.num_faces(); ++f)
     for (int k = 0; k < 3; ++k) {
-      const auto a = static_cast<std::uint32_t>(mesh.F(f, k));
-      const auto b = static_cast<std::uint32_t>(mesh.F(f, (k + 1) % 3));
-      keys.push_back((std::uint64_t{std::min(a, b)} << 32) | std::max(a, b));
+      const Vec3 p = mesh.vertex(mesh.F(f, k));
+      const Vec3 a = mesh.vertex(mesh.F(f, (k + 1) % 3)) - p;
+      const Vec3 b = mesh.vertex(mesh.F(f, (k + 2) % 3)) - p;
+      defect[mesh.F(f, k)] -= std::atan2(a.cross(b).norm(), a.dot(b));
     }
-  }
-  std::sort(keys.begin(), keys.end());
-  Adjacency adj;
-  adj.on_boundary.assign(nv, 0);
-  std::vector<std::array<int, 2>> edges;
-  for (std::size_t i = 0; i < keys.size();) {
-    std::size_t j = i;
-    while (j < keys.size() && keys[j] == keys[i]) ++j;
-    const int lo = static_cast<int>(keys[i] >> 32), hi = static_cast<int>(keys[i] & 0xffffffffu);
-    edges.push_back({lo, hi});
-    if (j - i == 1) adj.on_boundary[lo] = adj.on_boundary[hi] = 1;
-    i = j;
-  }
-  adj.offset.assign(nv + 1, 0);
-  for (const auto& e : edges) {
-    ++adj.offset[e[0] + 1];
-    ++adj.offset[e[1] + 1];
-  }
-  for (int i = 0; i < nv; ++i) adj.offset[i + 1] += adj.offset[i];
-  adj.neighbour.resize(adj.offset[nv]);
-  adj.length.resize(adj.offset[nv]);
-  std::vector<int> fill(adj.offset.begin(), adj.offset.end() - 1);
-  for (const auto& e : edges) {
-    const double l = (mesh.vertex(e[0]) - mesh.vertex(e[1])).norm();
-    adj.neighbour[fill[e[0]]] = e[1];
-    adj.length[fill[e[0]]++] = l;
-    adj.neighbour[fill[e[1]]] = e[0];
-    adj.length[fill[e[1]]++] = l;
-  }
-  return adj;
+  for (int i = 0; i < mesh.num_vertices(); ++i)
+    if (on_boundary[i]) defect[i] = 0.0;
+  return defect;
 }
 
 // (L X)_i . n_i per vertex, with L the cotan stiffness matrix of operators.h and n the
@@ -228,9 +212,11 @@ Eigen::VectorXd integrated_mean_curvature(const TriMesh& mesh) {
 // the geodesic one; that is harmless for a neighbourhood test.
 class BallSearch {
  public:
-  explicit BallSearch(const Adjacency& adj) : adj_(adj), dist_(adj.offset.size() - 1, kInf) {}
+  explicit BallSearch(const SurfaceGraph& graph)
+      : graph_(graph), dist_(graph.num_vertices(), kInf) {}
 
-  // Visits the ball in order of distance; `visit(u)` returning false stops early (returns false).
+  // Visits the ball in order of distance: `visit(u, on_rim)`, on_rim when u has a neighbour
+  // outside the ball. `visit` returning false stops early (run returns false).
   template <class Visit>
   bool run(int centre, double radius, Visit&& visit) {
     for (int u : touched_) dist_[u] = kInf;
@@ -240,18 +226,18 @@ class BallSearch {
     dist_[centre] = 0.0;
     touched_.push_back(centre);
     queue.emplace(0.0, centre);
-    bool completed = true;
     while (!queue.empty()) {
       const auto [d, u] = queue.top();
       queue.pop();
       if (d > dist_[u]) continue;
-      if (!visit(u)) {
-        completed = false;
-        break;
-      }
-      for (int k = adj_.offset[u]; k < adj_.offset[u + 1]; ++k) {
-        const int w = adj_.neighbour[k];
-        const double dw = d + adj_.length[k];
+      const auto nb = graph_.neighbors(u);
+      const auto len = graph_.lengths(u);
+      bool on_rim = false;
+      for (std::size_t k = 0; k < nb.size(); ++k) on_rim = on_rim || d + len[k] > radius;
+      if (!visit(u, on_rim)) return false;
+      for (std::size_t k = 0; k < nb.size(); ++k) {
+        const int w = nb[k];
+        const double dw = d + len[k];
         if (dw <= radius && dw < dist_[w]) {
           if (dist_[w] == kInf) touched_.push_back(w);
           dist_[w] = dw;
@@ -259,18 +245,25 @@ class BallSearch {
         }
       }
     }
-    return completed;
+    return true;
   }
 
  private:
-  const Adjacency& adj_;
+  const SurfaceGraph& graph_;
   std::vector<double> dist_;
   std::vector<int> touched_;
 };
 
+// A candidate site. Candidates are accepted tier by tier, the most certain first: the maxima of
+// f that fall away on every side (by decreasing f), then the blunt ends the sample fields agree
+// on (by decreasing number of agreeing fields, then f), last the maxima of f that only their
+// curved cap tells from a ridge (by decreasing f). A weak maximum on a head (a forehead between
+// the ears) then no longer takes the place of the blunt snout beside it.
 struct Candidate {
   int vertex = -1;
   double prominence = 0.0;
+  int tier = 0;   // 0, 1, 2 as above
+  int votes = 0;  // tier 1: the sample fields that peak within its ball
 };
 
 Landmark make_landmark(const TriMesh& mesh, int vertex, bool user_added, double prominence) {
@@ -294,6 +287,281 @@ std::string out_of_range_message(int index, std::size_t count) {
   return msg + "there are " + std::to_string(count) + " sites (0-" + std::to_string(count - 1) +
          ")";
 }
+
+// The detection steps after the field (METHOD.md §4), sharing the mesh's graph, areas and
+// curvature and the distances to the sites accepted so far.
+class Detector {
+ public:
+  Detector(const TriMesh& mesh, const HeatGeodesics& heat, const Components& comps,
+           const LandmarkOptions& options, const Progress& progress)
+      : mesh_(mesh),
+        heat_(heat),
+        comps_(comps),
+        options_(options),
+        progress_(progress),
+        graph_(mesh),
+        ball_(graph_),
+        area_(lumped_mass_diagonal(mesh)),
+        on_boundary_(boundary_vertices(mesh)),
+        defect_(angle_defects(mesh, on_boundary_)),
+        radius_(options.neighbourhood * bounding_box(mesh.V).diagonal()),
+        proximity_(options.proximity * bounding_box(mesh.V).diagonal()),
+        to_sites_(Eigen::VectorXd::Constant(mesh.num_vertices(), kInf)) {
+    // Mean curvature for the concavity filter: L X is about 2 H n times the vertex area (L the
+    // positive semi-definite cotan matrix, operators.h), so (L X)_i . n_i integrates 2 H over
+    // the vertex's area.
+    two_h_area_ = options.concavity_filter ? integrated_mean_curvature(mesh)
+                                           : Eigen::VectorXd::Zero(mesh.num_vertices());
+  }
+
+  // Candidates, first kind: maxima of f over their ball that stand out (stands_out). Every
+  // ball maximum, standing out or not, is remembered: the second kind leaves those places to
+  // this test.
+  std::vector<Candidate> field_maxima(const Eigen::VectorXd& f) {
+    std::vector<Candidate> candidates;
+    for (int v = 0; v < mesh_.num_vertices(); ++v) {
+      if (comps_.of_vertex[v] < 0 || !ring_max(f, v)) continue;
+      const BallTest t = ball_test(f, v);
+      if (!t.is_max) continue;
+      field_ball_maxima_.push_back(v);
+      if (stands_out(t))
+        candidates.push_back({v, t.prominence, t.rim_drop >= options_.max_val ? 0 : 2});
+    }
+    return candidates;
+  }
+
+  // Candidates, second kind: blunt ends that lean on a larger protrusion. The averaged field can
+  // miss them (Spot's muzzle below its forehead: the average keeps rising to the forehead), while
+  // the distance from a sample behind such an end still peaks on it. A candidate is a vertex
+  // that stands out in one single-sample field while another sample's field also stands out
+  // within its ball: one field alone also peaks on its cut locus, which moves with the sample;
+  // two fields from different samples rarely share such a peak. Peaks within r of a ball
+  // maximum of f are left out: there the first kind's test has decided (on a torus's outer
+  // equator the farthest points of two symmetric samples can meet on a ripple of f).
+  void add_sample_peaks(const FieldResult& field, std::vector<Candidate>& candidates) {
+    const SamplePeaks peaks = sample_peaks(field);
+    std::vector<std::uint64_t> fields_at(mesh_.num_vertices(), 0);
+    for (std::size_t i = 0; i < peaks.vertex.size(); ++i)
+      fields_at[peaks.vertex[i]] = peaks.fields[i];
+    std::vector<char> is_candidate(mesh_.num_vertices(), 0);
+    for (const Candidate& c : candidates) is_candidate[c.vertex] = 1;
+    for (std::size_t i = 0; i < peaks.vertex.size(); ++i) {
+      const int v = peaks.vertex[i];
+      if (is_candidate[v]) continue;
+      std::uint64_t votes = 0;
+      ball_.run(v, radius_, [&](int u, bool) {
+        votes |= fields_at[u];
+        return true;
+      });
+      if (std::popcount(votes) < 2) continue;
+      candidates.push_back({v, peaks.prominence[i], 1, std::popcount(votes)});
+      is_candidate[v] = 1;
+    }
+  }
+
+  // Greedy acceptance tier by tier (see Candidate), each candidate when it is farther than
+  // `proximity` from the sites accepted before it, up to max_count.
+  LandmarkSet accept(std::vector<Candidate> candidates, const Eigen::VectorXd& f) {
+    std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
+      if (a.tier != b.tier) return a.tier < b.tier;
+      if (a.votes != b.votes) return a.votes > b.votes;
+      return above(f, a.vertex, b.vertex);
+    });
+    LandmarkSet set;
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+      if (static_cast<int>(set.sites.size()) >= options_.max_count) break;
+      const Candidate& cand = candidates[c];
+      if (!(distance_to_sites(cand.vertex) > proximity_)) continue;
+      set.sites.push_back(make_landmark(mesh_, cand.vertex, false, cand.prominence));
+      pending_.push_back(cand.vertex);
+      progress_.report(kStage, 0.8 + 0.15 * (c + 1) / candidates.size());
+    }
+    return set;
+  }
+
+  // Fill-ins for shapes without enough extremities: first the field's maximum in any component
+  // without a site (largest component first), then the vertex farthest from all sites.
+  void fill_in(const Eigen::VectorXd& f, LandmarkSet& set) {
+    if (static_cast<int>(set.sites.size()) >= options_.min_count) return;
+    std::vector<char> comp_has_site(comps_.count, 0);
+    for (const Landmark& l : set.sites) comp_has_site[comps_.of_vertex[l.vertex]] = 1;
+    const std::vector<int> tops = field_top_by_component_area(f);
+    std::size_t next_top = 0;
+    while (static_cast<int>(set.sites.size()) < options_.min_count) {
+      int pick = -1;
+      for (; next_top < tops.size() && pick < 0; ++next_top) {
+        const int c = comps_.of_vertex[tops[next_top]];
+        if (!comp_has_site[c]) pick = tops[next_top];
+        comp_has_site[c] = 1;
+      }
+      if (pick < 0) pick = farthest_from_sites();
+      if (pick < 0) break;  // every vertex is already a site
+      set.sites.push_back(make_landmark(mesh_, pick, false, 0.0));
+      pending_.push_back(pick);
+    }
+  }
+
+ private:
+  // The vertices that stand out in at least one single-sample field (sorted), the fields they
+  // stand out in (bit k for sample k) and their largest prominence.
+  struct SamplePeaks {
+    std::vector<int> vertex;
+    std::vector<std::uint64_t> fields;
+    std::vector<double> prominence;
+  };
+
+  SamplePeaks sample_peaks(const FieldResult& field) {
+    const int nv = mesh_.num_vertices();
+    std::vector<char> near_field_max(nv, 0);
+    for (int m : field_ball_maxima_)
+      ball_.run(m, radius_, [&](int u, bool) {
+        near_field_max[u] = 1;
+        return true;
+      });
+    std::vector<std::uint64_t> fields(nv, 0);
+    std::vector<double> prominence(nv, 0.0);
+    for (int k = 0; k < static_cast<int>(field.samples.cols()); ++k) {
+      progress_.check_cancel();
+      const Eigen::VectorXd g = field.samples.col(k);
+      for (int v = 0; v < nv; ++v) {
+        if (comps_.of_vertex[v] < 0 || near_field_max[v] || !std::isfinite(g[v]) || !ring_max(g, v))
+          continue;
+        const BallTest t = ball_test(g, v);
+        if (!stands_out(t)) continue;
+        fields[v] |= std::uint64_t{1} << k;
+        prominence[v] = std::max(prominence[v], t.prominence);
+      }
+    }
+    SamplePeaks peaks;
+    for (int v = 0; v < nv; ++v)
+      if (fields[v] != 0) {
+        peaks.vertex.push_back(v);
+        peaks.fields.push_back(fields[v]);
+        peaks.prominence.push_back(prominence[v]);
+      }
+    return peaks;
+  }
+
+  struct BallTest {
+    bool is_max = false;
+    double prominence = 0.0;  // (g(v) - ball mean) / r
+    double rim_drop = 0.0;    // (g(v) - highest g on the ball's rim) / r
+    double turning = 0.0;     // Gaussian curvature integrated over the ball / 2 pi
+    bool concave = false;
+  };
+
+  // A ball maximum is a 1-ring maximum: this cheap test comes first.
+  bool ring_max(const Eigen::VectorXd& g, int v) const {
+    for (int u : graph_.neighbors(v))
+      if (!above(g, v, u)) return false;
+    return true;
+  }
+
+  // The ball test of one vertex in one field: is v the largest within radius r, how far does it
+  // stand above the ball's mean and above the highest point of the ball's rim, and is the ball
+  // concave.
+  BallTest ball_test(const Eigen::VectorXd& g, int v) {
+    BallTest t;
+    double sum_ag = 0.0, sum_a = 0.0, sum_h = 0.0, sum_ha = 0.0, rim_max = -kInf, sum_k = 0.0;
+    t.is_max = ball_.run(v, radius_, [&](int u, bool on_rim) {
+      if (u != v && above(g, u, v)) return false;
+      sum_ag += area_[u] * g[u];
+      sum_a += area_[u];
+      if (on_rim) rim_max = std::max(rim_max, g[u]);
+      sum_k += defect_[u];
+      if (!on_boundary_[u]) {
+        sum_h += two_h_area_[u];
+        sum_ha += area_[u];
+      }
+      return true;
+    });
+    if (!t.is_max || !(sum_a > 0.0)) return BallTest{};
+    t.prominence = (g[v] - sum_ag / sum_a) / radius_;
+    // A ball with no rim holds the whole component: its maximum stands above everything.
+    t.rim_drop = rim_max == -kInf ? t.prominence : (g[v] - rim_max) / radius_;
+    t.turning = sum_k / (2.0 * std::numbers::pi);
+    t.concave = options_.concavity_filter && sum_ha > 0.0 &&
+                0.5 * sum_h / sum_ha * radius_ < -options_.concavity_threshold;
+    return t;
+  }
+
+  // A ball maximum that stands out: above the ball's mean by max_val * r ("MaxVal"), not
+  // concave, and not on a ridge of the field: either the ball's whole rim lies max_val * r below
+  // it, or the surface in the ball is curved as a cap (kCapTurning). On a ridge (a torus's outer
+  // equator, a bar's top) the field falls away across the ridge but hardly along it, so the
+  // mean test alone passes the ripples that the field's finite samples leave along it.
+  bool stands_out(const BallTest& t) const {
+    if (!t.is_max || t.prominence < options_.max_val || t.concave) return false;
+    return t.rim_drop >= options_.max_val || t.turning >= kCapTurning;
+  }
+
+  // Geodesic distance from v to the nearest accepted site. The distances are brought up to
+  // date lazily, one multi-source query for all sites accepted since the last one, and only when
+  // v is within `proximity` of one of them in space: geodesic distance is never shorter than
+  // the straight line, so a candidate farther in space is farther on the surface too.
+  double distance_to_sites(int v) {
+    const bool near_pending = std::any_of(pending_.begin(), pending_.end(), [&](int p) {
+      return (mesh_.vertex(p) - mesh_.vertex(v)).norm() <= proximity_;
+    });
+    if (near_pending) flush();
+    return to_sites_[v];
+  }
+
+  void flush() {
+    if (pending_.empty()) return;
+    progress_.check_cancel();
+    to_sites_ = to_sites_.cwiseMin(heat_.distance(std::span<const int>(pending_)));
+    pending_.clear();
+  }
+
+  // The field's maximum of each component, largest component (by area) first. The field's
+  // maximum, not the start: from a seed on the waist of an elongated blob the farthest point can
+  // be across the waist rather than at an end.
+  std::vector<int> field_top_by_component_area(const Eigen::VectorXd& f) const {
+    std::vector<double> comp_area(comps_.count, 0.0);
+    std::vector<int> top(comps_.count, -1);
+    for (int i = 0; i < mesh_.num_vertices(); ++i) {
+      const int c = comps_.of_vertex[i];
+      if (c < 0) continue;
+      comp_area[c] += area_[i];
+      if (top[c] < 0 || above(f, i, top[c])) top[c] = i;
+    }
+    std::vector<int> order(comps_.count);
+    for (int c = 0; c < comps_.count; ++c) order[c] = c;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return comp_area[a] > comp_area[b]; });
+    std::vector<int> tops;
+    for (int c : order) tops.push_back(top[c]);
+    return tops;
+  }
+
+  // The vertex farthest from every site so far; -1 when every vertex is a site.
+  int farthest_from_sites() {
+    flush();
+    int pick = -1;
+    for (int i = 0; i < mesh_.num_vertices(); ++i) {
+      if (comps_.of_vertex[i] < 0 || !std::isfinite(to_sites_[i])) continue;
+      if (pick < 0 || above(to_sites_, i, pick)) pick = i;
+    }
+    return pick >= 0 && to_sites_[pick] > 0.0 ? pick : -1;
+  }
+
+  const TriMesh& mesh_;
+  const HeatGeodesics& heat_;
+  const Components& comps_;
+  const LandmarkOptions& options_;
+  const Progress& progress_;
+  const SurfaceGraph graph_;
+  BallSearch ball_;
+  const Eigen::VectorXd area_;
+  const std::vector<char> on_boundary_;
+  const Eigen::VectorXd defect_;
+  std::vector<int> field_ball_maxima_;  // every ball maximum of f, standing out or not
+  Eigen::VectorXd two_h_area_;
+  const double radius_, proximity_;
+  Eigen::VectorXd to_sites_;  // geodesic distance to the sites accepted before `pending_`
+  std::vector<int> pending_;  // sites accepted since the last distance query
+};
 
 }  // namespace
 
@@ -343,176 +611,16 @@ LandmarkSet detect_landmarks(const TriMesh& mesh, const LandmarkOptions& options
         std::to_string(mesh.num_vertices()) + ")");
   }
 
-  const int nv = mesh.num_vertices();
-  const double diag = bounding_box(mesh.V).diagonal();
-  const double radius = options.neighbourhood * diag;
-  const double proximity = options.proximity * diag;
   const Components comps = vertex_components(mesh);
-
   constexpr double kFieldShare = 0.7;
   const FieldResult field =
       compute_field(*heat, comps, options.field_samples, progress, kFieldShare);
-  const Eigen::VectorXd& f = field.f;
-
-  // Mean curvature for the concavity filter: L X is about 2 H n times the vertex area (L the
-  // positive semi-definite cotan matrix, operators.h), so (L X)_i . n_i integrates 2 H over the
-  // vertex's area. Boundary vertices are left out: there L X also holds the boundary's own
-  // curvature, which says nothing about concavity.
-  const Eigen::VectorXd area = lumped_mass_diagonal(mesh);
-  const Adjacency adj = build_adjacency(mesh);
-  const std::vector<char>& on_boundary = adj.on_boundary;
-  const Eigen::VectorXd two_h_area =
-      options.concavity_filter ? integrated_mean_curvature(mesh) : Eigen::VectorXd::Zero(nv);
-
-  // The ball test of one vertex in one field: is v the largest within radius r, how far does it
-  // stand above the ball's mean, and is the ball concave. Run only from 1-ring maxima (a ball
-  // maximum is one), which are few.
-  BallSearch ball(adj);
-  struct BallTest {
-    bool is_max = false;
-    double prominence = 0.0;
-    bool concave = false;
-  };
-  const auto ring_max = [&](const Eigen::VectorXd& g, int v) {
-    for (int k = adj.offset[v]; k < adj.offset[v + 1]; ++k)
-      if (!above(g, v, adj.neighbour[k])) return false;
-    return true;
-  };
-  const auto ball_test = [&](const Eigen::VectorXd& g, int v) {
-    BallTest t;
-    double sum_ag = 0.0, sum_a = 0.0, sum_h = 0.0, sum_ha = 0.0;
-    t.is_max = ball.run(v, radius, [&](int u) {
-      if (u != v && above(g, u, v)) return false;
-      sum_ag += area[u] * g[u];
-      sum_a += area[u];
-      if (!on_boundary[u]) {
-        sum_h += two_h_area[u];
-        sum_ha += area[u];
-      }
-      return true;
-    });
-    if (!t.is_max || !(sum_a > 0.0)) return BallTest{};
-    t.prominence = (g[v] - sum_ag / sum_a) / radius;
-    t.concave = options.concavity_filter && sum_ha > 0.0 &&
-                0.5 * sum_h / sum_ha * radius < -options.concavity_threshold;
-    return t;
-  };
-
-  // Candidates, first: maxima of f over their ball, prominent enough, not concave.
-  std::vector<Candidate> candidates;
-  std::vector<char> is_candidate(nv, 0);
-  for (int v = 0; v < nv; ++v) {
-    if (comps.of_vertex[v] < 0 || !ring_max(f, v)) continue;
-    const BallTest t = ball_test(f, v);
-    if (!t.is_max || t.prominence < options.max_val || t.concave) continue;
-    candidates.push_back({v, t.prominence});
-    is_candidate[v] = 1;
-  }
-
-  // Candidates, second: places where the ball maxima of at least two of the single-sample
-  // distance fields meet. An averaged field can miss a blunt end that leans on a larger
-  // protrusion (Spot's muzzle below its forehead: the average keeps rising to the forehead),
-  // while the distance from a sample behind it still peaks there. One field alone also peaks on
-  // its cut locus, which depends on where its sample is; two fields from different samples
-  // rarely share such a spurious peak.
-  const int num_samples = static_cast<int>(field.samples.cols());
-  std::vector<std::uint64_t> peak_of(nv, 0);
-  std::vector<double> peak_prominence(nv, 0.0);
-  std::vector<int> peaks;
-  for (int k = 0; k < num_samples; ++k) {
-    progress.check_cancel();
-    const Eigen::VectorXd g = field.samples.col(k);
-    for (int v = 0; v < nv; ++v) {
-      if (comps.of_vertex[v] < 0 || !std::isfinite(g[v]) || !ring_max(g, v)) continue;
-      const BallTest t = ball_test(g, v);
-      if (!t.is_max || t.prominence < options.max_val || t.concave) continue;
-      if (peak_of[v] == 0) peaks.push_back(v);
-      peak_of[v] |= std::uint64_t{1} << k;
-      peak_prominence[v] = std::max(peak_prominence[v], t.prominence);
-    }
-  }
-  std::sort(peaks.begin(), peaks.end());
-  for (int v : peaks) {
-    if (is_candidate[v]) continue;
-    std::uint64_t votes = 0;
-    ball.run(v, radius, [&](int u) {
-      votes |= peak_of[u];
-      return true;
-    });
-    if (std::popcount(votes) < 2) continue;
-    candidates.push_back({v, peak_prominence[v]});
-    is_candidate[v] = 1;
-  }
-  std::sort(candidates.begin(), candidates.end(),
-            [&](const Candidate& a, const Candidate& b) { return above(f, a.vertex, b.vertex); });
+  Detector detector(mesh, *heat, comps, options, progress);
+  std::vector<Candidate> candidates = detector.field_maxima(field.f);
+  detector.add_sample_peaks(field, candidates);
   progress.report(kStage, 0.8);
-
-  // Greedy acceptance by decreasing f. Distances to the accepted sites are brought up to date
-  // lazily, one multi-source query for all sites accepted since the last one, and only when a
-  // candidate is within `proximity` of one of them in space: geodesic distance is never shorter
-  // than the straight line, so a candidate farther in space is farther on the surface too.
-  LandmarkSet set;
-  Eigen::VectorXd to_sites = Eigen::VectorXd::Constant(nv, kInf);
-  std::vector<int> pending;
-  const auto flush = [&]() {
-    if (pending.empty()) return;
-    progress.check_cancel();
-    to_sites = to_sites.cwiseMin(heat->distance(std::span<const int>(pending)));
-    pending.clear();
-  };
-  for (std::size_t c = 0; c < candidates.size(); ++c) {
-    if (static_cast<int>(set.sites.size()) >= options.max_count) break;
-    const Candidate& cand = candidates[c];
-    const bool near_pending = std::any_of(pending.begin(), pending.end(), [&](int p) {
-      return (mesh.vertex(p) - mesh.vertex(cand.vertex)).norm() <= proximity;
-    });
-    if (near_pending) flush();
-    if (!(to_sites[cand.vertex] > proximity)) continue;
-    set.sites.push_back(make_landmark(mesh, cand.vertex, false, cand.prominence));
-    pending.push_back(cand.vertex);
-    progress.report(kStage, 0.8 + 0.15 * (c + 1) / candidates.size());
-  }
-
-  // Fill-ins for shapes without enough extremities: first the field's maximum in any component
-  // without a site (largest component first), then the vertex farthest from all sites.
-  if (static_cast<int>(set.sites.size()) < options.min_count) {
-    std::vector<double> comp_area(comps.count, 0.0);
-    std::vector<char> comp_has_site(comps.count, 0);
-    for (int i = 0; i < nv; ++i)
-      if (comps.of_vertex[i] >= 0) comp_area[comps.of_vertex[i]] += area[i];
-    for (const Landmark& l : set.sites) comp_has_site[comps.of_vertex[l.vertex]] = 1;
-    // The field's maximum, not the start: from a seed on the waist of an elongated blob the
-    // farthest point can be across the waist rather than at an end.
-    std::vector<int> top_of_field(comps.count, -1);
-    for (int i = 0; i < nv; ++i) {
-      const int c = comps.of_vertex[i];
-      if (c >= 0 && (top_of_field[c] < 0 || above(f, i, top_of_field[c]))) top_of_field[c] = i;
-    }
-    std::vector<int> order(comps.count);
-    for (int c = 0; c < comps.count; ++c) order[c] = c;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return comp_area[a] > comp_area[b]; });
-    while (static_cast<int>(set.sites.size()) < options.min_count) {
-      int pick = -1;
-      for (int c : order) {
-        if (!comp_has_site[c]) {
-          pick = top_of_field[c];
-          comp_has_site[c] = 1;
-          break;
-        }
-      }
-      if (pick < 0) {
-        flush();
-        for (int i = 0; i < nv; ++i) {
-          if (comps.of_vertex[i] < 0 || !std::isfinite(to_sites[i])) continue;
-          if (pick < 0 || above(to_sites, i, pick)) pick = i;
-        }
-        if (pick < 0 || !(to_sites[pick] > 0.0)) break;  // every vertex is already a site
-      }
-      set.sites.push_back(make_landmark(mesh, pick, false, 0.0));
-      pending.push_back(pick);
-    }
-  }
+  LandmarkSet set = detector.accept(std::move(candidates), field.f);
+  detector.fill_in(field.f, set);
   progress.report(kStage, 1.0);
   return set;
 }

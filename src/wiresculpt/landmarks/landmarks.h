@@ -26,19 +26,31 @@
 // maxima; the ball is grown over mesh edges, a slight underestimate of the geodesic ball). Its
 // prominence is (f(v) - mean of f over B) / r, area-weighted: 0 for a flat field, at most 1
 // (f is 1-Lipschitz), about 2/3 for a cone-like tip, about 0.1 for a smooth round bump;
-// candidates below max_val are dropped. Concave: the area-weighted mean curvature H (from the
-// cotan Laplacian of the positions, H > 0 where convex with outward normals) averaged over B
-// satisfies H * r < -concavity_threshold; concave candidates are skipped.
+// candidates below max_val are dropped. A maximum must also not lie on a ridge of f, where f
+// falls away across the ridge but hardly along it (a torus's outer equator, the top of a bar):
+// the ripples that the finite samples leave along a ridge are ball maxima too. So either the
+// whole rim of B lies max_val * r below f(v), or the surface within B is curved as a cap: its
+// Gaussian curvature integrated over B (the angle defects) is at least a tenth of a full turn
+// (2 pi): a thin leg's end turns by about 1, a nose or an ear at the default neighbourhood by
+// 0.1-0.4, a torus's outer equator by 0.04, a sphere by 0.015. Concave: the area-weighted mean
+// curvature H (from the cotan Laplacian of the positions, H > 0 where convex with outward
+// normals) averaged over B satisfies H * r < -concavity_threshold; concave candidates are
+// skipped.
 //
-// A second kind of candidate: a vertex that is a ball maximum (prominent, not concave) of one
-// single-sample distance d(s_k, .) while another sample's field also peaks within its ball. The
-// average can miss a blunt end leaning on a larger protrusion (Spot's muzzle, below a forehead
-// where the average keeps rising), yet the distance from samples behind it peaks there; one
-// field alone also peaks on its cut locus, but fields from two different samples rarely share
-// such a spurious peak.
+// A second kind of candidate: a vertex that stands out in the same way in one single-sample
+// distance d(s_k, .) while another sample's field also peaks within its ball. The average can
+// miss a blunt end leaning on a larger protrusion (Spot's muzzle, below a forehead where the
+// average keeps rising; a rabbit's snout below its ears), yet the distance from samples behind
+// it peaks there; one field alone also peaks on its cut locus, but fields from two different
+// samples rarely share such a spurious peak. Single-sample peaks within r of a ball maximum of f
+// are left to the first kind's test.
 //
-// All candidates are accepted by decreasing f (ties by vertex index), each when its geodesic
-// distance (heat method, from the sites accepted so far) exceeds proximity * diag.
+// Candidates are accepted greedily, each when its geodesic distance (heat method, from the sites
+// accepted so far) exceeds proximity * diag, the most certain first: maxima of f whose rim lies
+// below them (by decreasing f), then the second kind (by decreasing number of fields that peak
+// within the ball, then f), last the maxima of f that only their curved cap tells from a ridge
+// (by decreasing f). In f order alone, a weak maximum on top of a head (between the ears) came
+// before the snout beside it and took its place.
 //
 // When fewer than min_count sites pass (a sphere, a blob), fill-ins complete the set to
 // min_count, so a wire still has sites to visit: the field's maximum if there is no site yet,
@@ -67,9 +79,10 @@ struct LandmarkOptions {
   // Radius of the geodesic ball of the local-extremum test, relative to the bounding-box
   // diagonal. Range (0, 0.5]. A vertex must have the largest field value within this radius.
   double neighbourhood = 0.05;
-  // "MaxVal": the least prominence (f(v) - ball mean) / r a candidate needs. Range [0, 1).
-  // 0 accepts every ball maximum; a cone-like tip scores about 2/3, a smooth round bump about
-  // 0.1, a flat region about 0.
+  // "MaxVal": the least prominence (f(v) - ball mean) / r a candidate needs, and the least drop
+  // (f(v) - highest f on the ball's rim) / r of one that does not cap the surface (see above).
+  // Range [0, 1). 0 accepts every ball maximum; a cone-like tip scores about 2/3, a smooth round
+  // bump about 0.1, a flat region about 0.
   double max_val = 0.05;
   // Skip candidates whose neighbourhood is concave (mean curvature below the threshold).
   bool concavity_filter = true;

@@ -93,6 +93,16 @@ nlohmann::json json_points(const Eigen::MatrixX3d& p) {
 
 std::string two_digits(int i) { return (i < 10 ? "0" : "") + std::to_string(i); }
 
+// " (view 1 62%, view 2 48%)" when there are several views; nothing for one.
+std::string per_view_text(const CandidateMetrics& m) {
+  if (m.view_coverage.size() < 2) return "";
+  std::string text = " (";
+  for (std::size_t v = 0; v < m.view_coverage.size(); ++v)
+    text += (v ? ", view " : "view ") + std::to_string(v + 1) + " " +
+            format_fixed(100.0 * m.view_coverage[v], 0) + "%";
+  return text + ")";
+}
+
 WireDrawing drawing_of(const Candidate& c, const std::string& label) {
   const CandidateMetrics& m = c.metrics;
   WireDrawing d;
@@ -100,7 +110,8 @@ WireDrawing drawing_of(const Candidate& c, const std::string& label) {
   d.title = label + "  E " + format_fixed(c.energy.E, 3) + "  (Ec " + format_fixed(c.energy.Ec, 3) +
             ", Er " + format_fixed(c.energy.Er, 3) + ")";
   d.notes = {"length " + format_fixed(m.wire_length, 3) + "  coverage " +
-                 format_fixed(100.0 * m.feature_coverage, 0) + "%  redundancy " +
+                 format_fixed(100.0 * m.feature_coverage, 0) + "%" + per_view_text(m) +
+                 "  redundancy " +
                  format_fixed(100.0 * m.redundancy, 0) + "%",
              "sites " + std::to_string(m.sites_visited) + "/" + std::to_string(m.sites_total) +
                  "  tightest bend " + format_fixed(m.min_bend_radius, 2) + " l"};
@@ -218,6 +229,7 @@ nlohmann::json candidate_json(const Candidate& c, int rank) {
                    {"sites_total", m.sites_total},
                    {"min_bend_radius_lbar", m.min_bend_radius},
                    {"feature_coverage", m.feature_coverage},
+                   {"view_coverage", m.view_coverage},
                    {"redundancy", m.redundancy},
                    {"spline_max_deviation_lbar", m.spline_max_deviation},
                    {"spline_within_tolerance", m.spline_within_tolerance}};

@@ -42,4 +42,11 @@ FeatureStage compute_feature_stage(const Model& model, const HeatGeodesics& heat
                                    const FeatureStageOptions& options,
                                    const Progress& progress = {});
 
+// The part after curvature and landmarks (which a live session caches apart): the views (an
+// "auto" view chosen from the landmark sites and reported), the feature lines, the distance to
+// them and the attraction weights. Progress stages "feature lines", "feature distance".
+FeatureStage feature_lines_stage(const Model& model, const HeatGeodesics& heat,
+                                 Curvature curvature, LandmarkSet landmarks,
+                                 const FeatureStageOptions& options, const Progress& progress = {});
+
 }  // namespace ws

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
 
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/core/parallel.h"
@@ -41,44 +40,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Points bucketed in a uniform grid of cubes of side `cell`, for radius queries.
-class PointGrid {
- public:
-  PointGrid(const Eigen::MatrixX3d& points, double cell) : points_(points), cell_(cell) {
-    for (int i = 0; i < points.rows(); ++i) buckets_[key(cell_of(points.row(i)))].push_back(i);
-  }
-
-  // Calls fn(j) for every point j within `radius` (<= cell) of p; stops when fn returns true.
-  template <class Fn>
-  bool any_within(const Vec3& p, double radius, Fn&& fn) const {
-    const Eigen::Vector3i c = cell_of(p);
-    const double r2 = radius * radius;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = buckets_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
-          if (it == buckets_.end()) continue;
-          for (int j : it->second)
-            if ((points_.row(j).transpose() - p).squaredNorm() <= r2 && fn(j)) return true;
-        }
-    return false;
-  }
-
- private:
-  Eigen::Vector3i cell_of(const Vec3& p) const {
-    return (p / cell_).array().floor().cast<int>().matrix();
-  }
-  static std::int64_t key(const Eigen::Vector3i& c) {
-    return (static_cast<std::int64_t>(c.x()) * 73856093) ^
-           (static_cast<std::int64_t>(c.y()) * 19349663) ^
-           (static_cast<std::int64_t>(c.z()) * 83492791);
-  }
-
-  const Eigen::MatrixX3d& points_;
-  double cell_;
-  std::unordered_map<std::int64_t, std::vector<int>> buckets_;
-};
-
 // Share of a's samples within `radius` of b's.
 double share_near(const Eigen::MatrixX3d& a, const PointGrid& b, double radius) {
   if (a.rows() == 0) return 0.0;
@@ -93,43 +54,6 @@ double seconds_since(Clock::time_point t0) {
 }
 
 }  // namespace
-
-double feature_coverage(const TriMesh& mesh, const FeatureLines& lines,
-                        const Eigen::MatrixX3d& wire_samples, double radius) {
-  if (!(radius > 0.0)) throw OptionError("feature_coverage: the radius must be > 0");
-  const PointGrid grid(wire_samples, radius);
-  double total = 0.0, covered = 0.0;
-  for (const FeatureLine& line : lines.lines) {
-    const int n = static_cast<int>(line.points.size());
-    const int segments = line.closed ? n : n - 1;
-    for (int k = 0; k < segments; ++k) {
-      const Vec3 a = position(mesh, line.points[k]);
-      const Vec3 b = position(mesh, line.points[(k + 1) % n]);
-      const double len = (b - a).norm();
-      total += len;
-      if (grid.any_within(0.5 * (a + b), radius, [](int) { return true; })) covered += len;
-    }
-  }
-  return total > 0.0 ? covered / total : 0.0;
-}
-
-double wire_redundancy(const Eigen::MatrixX3d& samples, double step, double radius,
-                       double min_separation) {
-  const int m = static_cast<int>(samples.rows());
-  if (m == 0) return 0.0;
-  if (!(radius > 0.0 && step > 0.0))
-    throw OptionError("wire_redundancy: the radius and step must be > 0");
-  const PointGrid grid(samples, radius);
-  int redundant = 0;
-  for (int i = 0; i < m; ++i) {
-    const bool hit = grid.any_within(samples.row(i).transpose(), radius, [&](int j) {
-      const int d = std::abs(i - j);
-      return static_cast<double>(std::min(d, m - d)) * step >= min_separation;
-    });
-    if (hit) ++redundant;
-  }
-  return static_cast<double>(redundant) / static_cast<double>(m);
-}
 
 SearchStage run_search_stage(const Model& model, const HeatGeodesics& heat,
                              const SurfaceGraph& graph, const FeatureStage& fs,
@@ -218,6 +142,8 @@ CandidateMetrics measure_wire(const WirePath& path, const WireFit& f, const Feat
   const double step =
       m.wire_length / static_cast<double>(std::max<Eigen::Index>(1, f.samples.rows()));
   m.feature_coverage = feature_coverage(mesh, fs.lines, f.samples, radius);
+  m.view_coverage = feature_coverage_per_view(mesh, fs.lines, static_cast<int>(fs.views.size()),
+                                              f.samples, radius);
   m.redundancy = wire_redundancy(f.samples, step, radius, 10.0 * lbar);
   m.spline_max_deviation = std::max(f.fit.max_deviation, f.fit.max_curve_to_path) / lbar;
   m.spline_within_tolerance = f.fit.within_tolerance;

@@ -17,6 +17,7 @@
 #include "wiresculpt/mesh/surface_graph.h"
 #include "wiresculpt/pipeline/features_stage.h"
 #include "wiresculpt/pipeline/model.h"
+#include "wiresculpt/rank/coverage.h"
 #include "wiresculpt/rank/energy.h"
 #include "wiresculpt/route/search.h"
 
@@ -53,6 +54,7 @@ struct CandidateMetrics {
   int sites_total = 0;            // landmark sites in the set
   double min_bend_radius = 0.0;   // smallest radius of curvature of the spline, in units of l̄
   double feature_coverage = 0.0;  // share of feature-line length within 2 l̄ of the wire, [0, 1]
+  std::vector<double> view_coverage;  // the same per view (its own lines and the ridges/valleys)
   double redundancy = 0.0;  // share of wire length within 2 l̄ of a part ≥ 10 l̄ away along it
   double spline_max_deviation = 0.0;  // spline to path, in units of l̄
   bool spline_within_tolerance = false;
@@ -140,13 +142,7 @@ CandidateMetrics measure_wire(const WirePath& path, const WireFit& fit,
 GenerateResult generate_candidates(const Model& model, const HeatGeodesics& heat,
                                    const GenerateOptions& options, const Progress& progress = {});
 
-// The metrics of a wire (curve samples every l̄/2 along the spline) against feature lines on
-// `mesh`. Exposed for tests.
-double feature_coverage(const TriMesh& mesh, const FeatureLines& lines,
-                        const Eigen::MatrixX3d& wire_samples, double radius);
-// Share of the closed polyline's length (samples at equal arc-length steps `step`) within
-// `radius` of a sample at least `min_separation` away along the loop.
-double wire_redundancy(const Eigen::MatrixX3d& samples, double step, double radius,
-                       double min_separation);
+// The metrics of a wire against the feature lines, feature_coverage and wire_redundancy, are in
+// rank/coverage.h (included above).
 
 }  // namespace ws

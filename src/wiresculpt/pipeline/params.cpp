@@ -106,8 +106,9 @@ std::vector<Entry<GenerateParams>> feature_entries() {
   std::vector<Entry<P>> t;
   {
     ParamInfo i = make_info<P>("view", "--view", "features", ParamType::kTextList, L,
-                               "View: front back left right top bottom, or AZIMUTH,ELEVATION in "
-                               "degrees; several views unite their feature lines");
+                               "View: front back left right top bottom, AZIMUTH,ELEVATION in "
+                               "degrees, or auto (chosen from the model); several views unite "
+                               "their feature lines");
     t.push_back(custom<P>(
         i,
         [](const P& p) {

@@ -127,6 +127,7 @@ nlohmann::json summary(const Candidate& c, int rank, double lbar) {
           {"Er", c.energy.Er},
           {"length", m.wire_length},
           {"coverage", m.feature_coverage},
+          {"view_coverage", m.view_coverage},
           {"redundancy", m.redundancy},
           {"sites", m.sites_visited},
           {"sites_total", m.sites_total},

@@ -58,41 +58,8 @@ double seconds_since(Clock::time_point t0) {
 
 bool has_auto_view(const GenerateParams& p) {
   for (const ViewDirection& v : p.generate.features.views)
-    if (v.name == "auto") return true;
+    if (v.automatic) return true;
   return false;
-}
-
-// Views, feature lines, distance to them and attraction on the cached curvature and landmarks.
-std::shared_ptr<const FeatureStage> feature_stage(const Model& model, const HeatGeodesics& heat,
-                                                  const Curvature& curvature,
-                                                  const LandmarkSet& landmarks,
-                                                  const FeatureStageOptions& o,
-                                                  const Progress& progress) {
-  auto fs = std::make_shared<FeatureStage>();
-  const TriMesh& mesh = model.working.mesh;
-  for (const ViewDirection& d : o.views) fs->views.push_back(make_view(d, mesh.V, o.camera));
-  fs->curvature = curvature;
-  fs->landmarks = landmarks;
-  progress.report("feature lines", 0.0);
-  fs->lines = compute_feature_lines(mesh, curvature, fs->views, o.features);
-  progress.report("feature lines", 1.0);
-  progress.check_cancel();
-  progress.report("feature distance", 0.0);
-  std::vector<SurfacePolyline> polylines;
-  for (const FeatureLine& l : fs->lines.lines) polylines.push_back(l.points);
-  if (polylines.empty()) {
-    progress.warn(
-        "no feature lines were found with these options: the wire is not attracted anywhere "
-        "(try more feature families or lower thresholds)");
-    fs->distance_to_features =
-        Eigen::VectorXd::Constant(mesh.num_vertices(), std::numeric_limits<double>::infinity());
-  } else {
-    fs->distance_to_features = heat.distance_to_polylines(polylines);
-  }
-  fs->attraction =
-      attraction_weights(fs->distance_to_features, o.attraction, model.working.mean_edge_length);
-  progress.report("feature distance", 1.0);
-  return fs;
 }
 
 // The landmarks the search visits: those not on a locked run (a run keeps its own).
@@ -208,8 +175,8 @@ void run_landmarks(Session::State& s, const Progress& progress) {
 }
 
 void run_feature_lines(Session::State& s, const Progress& progress) {
-  s.features = feature_stage(*s.model, *s.heat, *s.curvature, *s.landmarks,
-                             s.params.generate.features, progress);
+  s.features = std::make_shared<FeatureStage>(feature_lines_stage(
+      *s.model, *s.heat, *s.curvature, *s.landmarks, s.params.generate.features, progress));
   s.stale.reset(static_cast<int>(Stage::kAttraction));  // made with the lines
 }
 
@@ -309,7 +276,10 @@ double Session::mean_edge_length() const { return model().working.mean_edge_leng
 const std::vector<StageTiming>& Session::timings() const { return state_->timings; }
 
 std::vector<ViewDirection> Session::resolved_views() const {
-  return state_->params.generate.features.views;
+  if (!state_->features) return state_->params.generate.features.views;
+  std::vector<ViewDirection> out;
+  for (const View& v : state_->features->views) out.push_back(v.angles);
+  return out;
 }
 
 // ---- the selected candidate and its edits ----------------------------------------------------
@@ -568,8 +538,11 @@ void Session::save(const std::filesystem::path& dir, const Progress& progress) c
   r.input_triangles = m.input.mesh.num_faces();
   r.working = &m.working.mesh;
   r.mean_edge_length = m.working.mean_edge_length;
-  r.parameters = to_json(s.params);
   r.views = resolved_views();
+  r.parameters = to_json(s.params);
+  // The views as chosen ("auto" resolved), so that params.json repeats the run as it was.
+  r.parameters["view"] = nlohmann::json::array();
+  for (const ViewDirection& v : r.views) r.parameters["view"].push_back(v.name);
   r.camera = s.params.generate.features.camera;
   r.landmarks = &features().landmarks;
   r.candidates = &candidates();

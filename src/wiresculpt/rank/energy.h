@@ -1,13 +1,17 @@
-// Ranking of complete wires (WireRoom, Yang et al. 2021, §4.4; METHOD.md §7). Gaussian fields
+// Ranking of complete wires (WireRoom, Yang et al. 2021, §4.4; docs/method.md §7). Gaussian fields
 // g(x) = exp(-x^2 / (2 sigma^2)) over the vertices, sigma = 4 l-bar, from the distance x to the
 // feature lines (F_f), to the whole wire (F_p) and to each piece of it (F_dp). Norms are L2
 // weighted by the lumped mass matrix, so the resolution of the working mesh does not change them.
 //   E_c = |F_p - F_f| / |F_f|          does the wire follow the feature lines?
 //   E_r = |F_p - sum F_dp| / |F_p|     does the wire repeat itself?
 //   E   = E_c + lambda E_r
-// Both terms are divided by the norm of the field they compare against, so each is about 1 for
-// a wire unrelated to the features (resp. entirely doubled on itself) and 0 at best: lambda = 1
-// then weighs them comparably, whatever the model's size or the wire's length.
+// Both terms are divided by the norm of the field they compare against, so they do not depend on
+// the model's size. What they are worth: E_c = 0 for a wire lying on every feature line and
+// nowhere else; for a wire away from all of them (disjoint fields) E_c = sqrt(1 + rho^2) with
+// rho = |F_p| / |F_f|, so a long wire far from the lines scores worse than a short one. E_r = 1
+// for a wire made of two pieces lying on each other, and a little above 0 for a wire that never
+// repeats itself, because neighbouring pieces' fields overlap where they join. lambda = 1 then
+// weighs the terms comparably (docs/method.md §7).
 #pragma once
 
 #include <Eigen/Core>
