@@ -1,4 +1,4 @@
-// The reference for the whole-process comparison of issue 2: CGAL's Heat_method_3 computing one
+// The reference for the whole-process comparison with CGAL: CGAL's Heat_method_3 computing one
 // geodesic field per source vertex and writing them as a CSV laid out like
 // `wiresculpt geodesic --each` (vertex, d<V>...). Used by scripts/compare_cgal_heat.sh.
 //

@@ -1,4 +1,4 @@
-// Curvature and feature lines per shared model, on its working mesh (issue 3's benchmark), plus
+// Curvature and feature lines per shared model, on its working mesh, plus
 // a 40962-vertex icosphere as a fixed size reference. Models come from ../shared/models or
 // $WS_MODELS_DIR.
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Load + repair + remesh time per shared model (issue 2's benchmark), one benchmark per stage so
+// Load + repair + remesh time per shared model, one benchmark per stage so
 // their medians can be read separately. Models come from ../shared/models or $WS_MODELS_DIR.
 #include <benchmark/benchmark.h>
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `wiresculpt generate` per stage, with peak memory, beside the --method tour baseline and, on the
-# 50k-vertex model, beside CGAL's Heat_method_3 answering 100 single-source queries (issue 4's
+# 50k-vertex model, beside CGAL's Heat_method_3 answering 100 single-source queries (the
 # cost goal), all in the same run. Prints one JSON object.
 #   scripts/bench_generate.sh OUT_DIR MODEL [MODEL ...]     (REPEAT=3 runs each, interleaved)
 set -euo pipefail

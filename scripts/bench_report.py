@@ -30,7 +30,7 @@ print(f"- date: {meta.get('date') or datetime.datetime.now(datetime.timezone.utc
 print(f"- machine: {cpu}, {os.cpu_count()} cores, {mem} GiB")
 print(f"- commit: {commit}\n")
 
-# Summary of the heat-method comparison (issue 2's goal: each query at least 2x faster than CGAL's
+# Summary of the heat-method comparison (the goal: each query at least 2x faster than CGAL's
 # at 50k vertices and up, accuracy no worse).
 hb = os.path.join(out_dir, "heat_bench.json")
 if os.path.exists(hb):
@@ -89,7 +89,7 @@ if os.path.exists(gen_path):
     print("## `wiresculpt generate`: per stage, against the tour baseline and CGAL\n")
     print("Whole process with default options (`scripts/bench_generate.sh`, median of the runs, runs")
     print("interleaved): wall time, peak memory (max RSS) and the seconds of each stage from")
-    print("timings.json. `tour` is `--method tour` in the same run. Goal (issue 4): at 50k vertices no")
+    print("timings.json. `tour` is `--method tour` in the same run. Goal: at 50k vertices no")
     print("longer than CGAL's Heat_method_3 answering 100 single-source queries on that input, measured")
     print("in the same run; under 2 GB at 200k vertices.\n")
     stage_names = ["load", "factor", "features", "search", "tour", "rank", "spline", "write"]

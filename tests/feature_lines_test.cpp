@@ -380,7 +380,7 @@ TEST(FeatureOptions, FamiliesParse) {
   }
   EXPECT_THROW(parse_feature_families(""), OptionError);
   EXPECT_THROW(parse_feature_families("contours,,ridges"), OptionError);
-  // Default: occluding + suggestive contours (METHOD.md section 3).
+  // Default: occluding + suggestive contours (docs/method.md §3).
   EXPECT_EQ(FeatureOptions().families,
             (std::vector<FeatureFamily>{FeatureFamily::kContours, FeatureFamily::kSuggestive}));
 }

@@ -1,4 +1,4 @@
-// The wire as a closed curve (METHOD.md §8): a uniform periodic cubic B-spline, C² everywhere
+// The wire as a closed curve (docs/method.md §8): a uniform periodic cubic B-spline, C² everywhere
 // including the seam where the closed wire meets itself. Basis functions and their derivatives
 // are the uniform cubic B-spline blending functions (de Boor, "A Practical Guide to Splines",
 // 1978; Piegl and Tiller, "The NURBS Book", 2nd ed. 1997, §2 and §12.2 for periodic curves).

@@ -1,4 +1,4 @@
-// Fitting the closed wire curve to a closed path (METHOD.md §8; WireRoom, Yang et al. 2021,
+// Fitting the closed wire curve to a closed path (docs/method.md §8; WireRoom, Yang et al. 2021,
 // step 6 of the design document). The path is a polyline of mesh-edge pieces, so it zig-zags at
 // the scale of the mean edge length l̄; the fitted spline is the smooth wire that follows it.
 //
@@ -53,8 +53,8 @@ struct FitOptions {
   // l̄, the mean edge length of the working mesh, in path units. 0: the mean segment length of the
   // (cleaned) path. Every length option below is a multiple of it.
   double mean_edge_length = 0.0;
-  double curvature_threshold_factor = 1.0;  // knot where curvature > factor / l̄ (METHOD.md §8)
-  double spacing_factor = 5.0;              // knots at most factor·l̄ apart (METHOD.md §8)
+  double curvature_threshold_factor = 1.0;  // knot where curvature > factor / l̄ (docs/method.md §8)
+  double spacing_factor = 5.0;              // knots at most factor·l̄ apart (docs/method.md §8)
   double curvature_window_factor = 1.2;     // w = factor·l̄, the curvature window (step 2 above)
   double smoothness = 10.0;                 // weight of the bending term, dimensionless, >= 0
   double tolerance_factor = 1.0;            // the curve stays within factor·l̄ of the path

@@ -1,4 +1,4 @@
-// The wire as a closed tube mesh, for rendering and 3D printing (METHOD.md §10; issue 5): a
+// The wire as a closed tube mesh, for rendering and 3D printing (docs/method.md §10): a
 // circle of `sides` vertices swept along the closed spline with rotation-minimising frames
 // (curve/frames.h) that close exactly, so the last ring joins the first vertex for vertex with no
 // twist seam. The result is a watertight, manifold, outward-oriented torus-like surface (genus

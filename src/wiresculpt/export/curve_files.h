@@ -1,4 +1,4 @@
-// The wire as a curve for other programs (METHOD.md §10): the closed cubic B-spline as an
+// The wire as a curve for other programs (docs/method.md §10): the closed cubic B-spline as an
 // OBJ free-form curve, a Maya ASCII scene, a USD BasisCurves prim and an SVG picture. Each
 // function returns the file's text; the caller writes it (write_file_atomically, mesh/io.h).
 //

@@ -1,4 +1,4 @@
-// Printable 1:1 templates of the wire (METHOD.md §10): its front, side and top
+// Printable 1:1 templates of the wire (docs/method.md §10): its front, side and top
 // orthographic projections at true size, to bend the wire over. Each drawing shows the curve,
 // its start ("START"), direction arrows, ticks every `tick_mm` of wire length with labels every
 // `label_mm`, the contacts (circles "C1", "C2", ...) and tight spots ("T1", ...), and, on every

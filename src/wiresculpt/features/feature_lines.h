@@ -66,7 +66,7 @@ bool is_view_dependent(FeatureFamily family);
 std::vector<FeatureFamily> parse_feature_families(std::string_view list);
 
 struct FeatureOptions {
-  // METHOD.md section 3: occluding + suggestive contours (from the front) by default.
+  // docs/method.md §3: occluding + suggestive contours (from the front) by default.
   std::vector<FeatureFamily> families = {FeatureFamily::kContours, FeatureFamily::kSuggestive};
   // Ridges/valleys: |k| s. 0.1 keeps curvature radii below 10 l-bar (a sharp CAD edge estimates
   // at |k| s ~ 0.5-1, a smooth limb of radius r at s / r).

@@ -288,7 +288,7 @@ std::string out_of_range_message(int index, std::size_t count) {
          ")";
 }
 
-// The detection steps after the field (METHOD.md §4), sharing the mesh's graph, areas and
+// The detection steps after the field (docs/method.md §4), sharing the mesh's graph, areas and
 // curvature and the distances to the sites accepted so far.
 class Detector {
  public:

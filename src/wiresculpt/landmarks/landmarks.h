@@ -1,5 +1,5 @@
 // Landmark sites: the shape's extremities (leg tips, ears, tail, nose), which every wire must
-// visit (METHOD.md §4), and the user's edits of that set.
+// visit (docs/method.md §4), and the user's edits of that set.
 //
 // After Au, Zheng, Chen, Xu, Tai, Fu, "Mesh Segmentation with Concavity-Aware Fields", IEEE TVCG
 // 18(7), 2012 (technical report 2011), §4 "shape extremities". What we follow: a field solved

@@ -1,7 +1,7 @@
-// Making a chosen wire (METHOD.md §10): the candidate's spline scaled to the sculpture's real size,
-// optionally relaxed where it bends tighter than the wire allows, and everything a maker needs
-// computed from it: length to cut, tight spots, contacts, the bend list and the tube mesh. Files
-// are written by the front end (the CLI's `fabricate`) from this result. Units: mm.
+// Making a chosen wire (docs/method.md §10): the candidate's spline scaled to the sculpture's real
+// size, optionally relaxed where it bends tighter than the wire allows, and everything a maker
+// needs computed from it: length to cut, tight spots, contacts, the bend list and the tube mesh.
+// Files are written by the front end (the CLI's `fabricate`) from this result. Units: mm.
 #pragma once
 
 #include <string>

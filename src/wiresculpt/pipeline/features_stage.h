@@ -1,4 +1,4 @@
-// The feature stage (METHOD.md §3-5): curvature on the working mesh, feature lines from the
+// The feature stage (docs/method.md §3-5): curvature on the working mesh, feature lines from the
 // chosen views, landmark sites with the user's edits, the heat-method distance to the feature
 // lines and the attraction weights the route stage warps the surface with.
 #pragma once
@@ -33,7 +33,7 @@ struct FeatureStage {
   FeatureLines lines;
   LandmarkSet landmarks;
   Eigen::VectorXd distance_to_features;  // #V_working; +inf everywhere when there are no lines
-  Eigen::VectorXd attraction;            // #V_working, w = L(x) of METHOD.md §5
+  Eigen::VectorXd attraction;            // #V_working, w = L(x) of docs/method.md §5
 };
 
 // Runs the stage on the model's working mesh with a solver factored on it. Progress stages
@@ -45,8 +45,8 @@ FeatureStage compute_feature_stage(const Model& model, const HeatGeodesics& heat
 // The part after curvature and landmarks (which a live session caches apart): the views (an
 // "auto" view chosen from the landmark sites and reported), the feature lines, the distance to
 // them and the attraction weights. Progress stages "feature lines", "feature distance".
-FeatureStage feature_lines_stage(const Model& model, const HeatGeodesics& heat,
-                                 Curvature curvature, LandmarkSet landmarks,
-                                 const FeatureStageOptions& options, const Progress& progress = {});
+FeatureStage feature_lines_stage(const Model& model, const HeatGeodesics& heat, Curvature curvature,
+                                 LandmarkSet landmarks, const FeatureStageOptions& options,
+                                 const Progress& progress = {});
 
 }  // namespace ws

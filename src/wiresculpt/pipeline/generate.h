@@ -1,5 +1,5 @@
-// The whole generation (METHOD.md §3-8): from a loaded model to ranked candidate wires. Feature
-// stage on the working mesh, the warped surface graph, the multi-path search (or the tour
+// The whole generation (docs/method.md §3-8): from a loaded model to ranked candidate wires.
+// Feature stage on the working mesh, the warped surface graph, the multi-path search (or the tour
 // baseline), ranking by E = E_c + λ·E_r, collapse of near-duplicates, the closed spline of each
 // candidate and its metrics.
 //
@@ -24,7 +24,7 @@
 namespace ws {
 
 enum class SearchMethod {
-  kDtsp,  // the multi-path beam search of METHOD.md §6
+  kDtsp,  // the multi-path beam search of docs/method.md §6
   kTour,  // the baseline: a 2-opt / Or-opt tour of the sites joined by warped shortest paths
 };
 
@@ -46,7 +46,7 @@ struct GenerateOptions {
   void validate() const;  // throws OptionError naming the option
 };
 
-// Per-candidate figures (issue 4, item 4).
+// Per-candidate figures.
 struct CandidateMetrics {
   double wire_length = 0.0;       // length of the spline, model units
   double path_length = 0.0;       // length of the surface path, model units

@@ -1,6 +1,6 @@
 // A model as every command sees it: the file as read, the repaired mesh, the working mesh, and
 // the correspondence between the input's vertices and the working mesh, so values computed on the
-// working mesh can be reported per input vertex (METHOD.md §1).
+// working mesh can be reported per input vertex (docs/method.md §1).
 #pragma once
 
 #include <filesystem>

@@ -1,9 +1,9 @@
-// The multi-path search of WireRoom (Yang et al. 2021, §4.3; METHOD.md §6): a beam of M partial
-// wires, each extended at every step to its K nearest unvisited landmark sites on the warped
-// surface, with the repulsion from the wire built so far recomputed at every step; the M best by
-// feature-coverage score are kept, near-duplicates collapsed, and every complete wire is closed
-// back to its start. Also the baseline of METHOD.md §6: a 2-opt / Or-opt tour of the sites joined
-// by shortest warped paths.
+// The multi-path search of WireRoom (Yang et al. 2021, §4.3; docs/method.md §6): a beam of M
+// partial wires, each extended at every step to its K nearest unvisited landmark sites on the
+// warped surface, with the repulsion from the wire built so far recomputed at every step; the M
+// best by feature-coverage score are kept, near-duplicates collapsed, and every complete wire is
+// closed back to its start. Also the baseline of docs/method.md §6: a 2-opt / Or-opt tour of the
+// sites joined by shortest warped paths.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,7 +24,7 @@ namespace ws {
 // - kWarpedLength (the default): Σ l', the partial wire's length on the warped surface, the
 //   dynamic TSP's own objective. Every partial wire in the beam has visited as many sites, so
 //   the sums compare like with like.
-// - kCoverageRatio: c = Σ l' / Σ l (METHOD.md §6's coverage score). It rewards a wire for
+// - kCoverageRatio: c = Σ l' / Σ l (docs/method.md §6's coverage score). It rewards a wire for
 //   running far along feature lines even when that leaves a long way back, so the wires it keeps
 //   are longer and repeat themselves more: on the ten shared models the best candidate's E was
 //   below the tour baseline's on 7 of 10 with it, 9 of 10 with kWarpedLength
@@ -102,7 +102,7 @@ struct SearchInput {
   // Each is treated as one more site whose site edge is the run itself, entered at either end;
   // in site_order they come after the sites, as sites.size() + run index.
   std::vector<std::vector<int>> fixed_runs;
-  Eigen::VectorXd attraction;   // w per vertex (METHOD.md §5)
+  Eigen::VectorXd attraction;   // w per vertex (docs/method.md §5)
   Vec3 across = Vec3::UnitX();  // direction of the site edges (the view's right vector)
   double mean_edge_length = 0.0;
 };

@@ -1,6 +1,6 @@
-// Shortest paths on the warped surface (METHOD.md §5-6) over the mesh's SurfaceGraph: edge ij has
-// length l_ij on the surface and (w_i + w_j) / (w*_i + w*_j) * l_ij on the warped surface, with w
-// the attraction and w* the repulsion weights per vertex.
+// Shortest paths on the warped surface (docs/method.md §5-6) over the mesh's SurfaceGraph: edge ij
+// has length l_ij on the surface and (w_i + w_j) / (w*_i + w*_j) * l_ij on the warped surface, with
+// w the attraction and w* the repulsion weights per vertex.
 #pragma once
 
 #include <Eigen/Core>

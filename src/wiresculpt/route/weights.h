@@ -1,5 +1,5 @@
 // Implicit warping of the surface by feature attraction and path repulsion (WireRoom, Yang et
-// al. 2021, §4.2; METHOD.md §5). Edge lengths shrink near feature lines and grow near the path
+// al. 2021, §4.2; docs/method.md §5). Edge lengths shrink near feature lines and grow near the path
 // built so far, so shortest paths on the warped surface follow features and avoid repeating.
 #pragma once
 
