@@ -189,6 +189,7 @@ TEST(CliGenerate, InvalidOptionsAreRefusedClearlyWithoutOutput) {
       {R"({"a-star": 2.0})", "a-star"},
       {R"({"lambda": -1})", "lambda"},
       {R"({"a": 1.0,)", "not valid JSON"},
+      {R"({"a": 1e99999})", "not valid JSON"},
       {R"([1, 2])", "one JSON object"},
       {R"({"output": "/tmp/x"})", "unknown key 'output'"}};
   int k = 0;

@@ -126,6 +126,7 @@ TEST(CurveReaders, OpenEmptyAndMalformedCurvesAreRefusedNamingTheFile) {
       {"nothing.obj", "v 0 0 0\nv 1 0 0\n"},
       {"three.json", "[[0,0,0],[1,0,0],[0,1,0]]"},
       {"bad.json", "[[0,0,0],[1,0,"},
+      {"overflow.json", "[[0,0,0],[1,0,0],[0,1,0],[1e99999,1,0]]"},
       {"bad_index.obj", "v 0 0 0\nl 1 2\n"},
       {"nocurve.usda", "#usda 1.0\ndef Xform \"A\" {}\n"},
       {"empty.ma", ""},

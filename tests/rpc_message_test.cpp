@@ -43,6 +43,14 @@ TEST(RpcMessage, ParseErrorOfBinaryTextIsAValidLine) {
   EXPECT_NO_THROW((void)nlohmann::json::parse(text));
 }
 
+// A number too large for a double is a parse error too (nlohmann throws out_of_range for it).
+TEST(RpcMessage, NumberOverflowIsAParseError) {
+  RpcRequest r;
+  nlohmann::json error;
+  ASSERT_FALSE(parse_rpc_request(R"({"jsonrpc":"2.0","id":1e99999,"method":"undo"})", r, error));
+  EXPECT_EQ(error["error"]["code"], kRpcParseError);
+}
+
 TEST(RpcMessage, LineReplacesBytesThatAreNotUtf8) {
   const nlohmann::json message = rpc_error(1, kRpcInputError, std::string("cannot read m\xff.obj"));
   const std::string text = rpc_line(message);

@@ -396,7 +396,7 @@ CurveFile read_json_curve(const std::filesystem::path& file, const std::string& 
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(file.string(), std::string("not valid JSON: ") + e.what());
   }
   if (j.is_object() && j.contains("control_points")) {

@@ -809,7 +809,7 @@ nlohmann::json read_params_file(const std::filesystem::path& file, ParamTables a
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(file.string(), std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object())

@@ -19,7 +19,7 @@ bool parse_rpc_request(std::string_view line, RpcRequest& r, nlohmann::json& err
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(line.begin(), line.end());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     error = rpc_error(nullptr, kRpcParseError, "parse error: " + printable(e.what()));
     return false;
   }
