@@ -114,21 +114,27 @@ struct Window : ViewportHooks {
     glfwSwapBuffers(glfw);
     write_png(file, rgb, fb_w(), fb_h());
   }
-  // The chosen wire's spline samples projected to window pixels (x right, y down), as JSON: what
-  // the screenshot tests compare the picture with.
+  // The chosen wire's spline samples projected to window pixels (x right, y down), each with
+  // whether it is in sight (not behind the model: the depth buffer there is no nearer than the
+  // tube around it), as JSON: what the screenshot tests compare the picture with.
   void wire_pixels(const std::filesystem::path& file) {
+    frame(/*swap=*/false);
     auto p = studio.published();
     nlohmann::json pts = nlohmann::json::array();
     if (p->snapshot && p->snapshot->edited) {
       const CameraMatrices m = matrices(*p);
+      const double radius = tube_radius(*p);
       const Eigen::MatrixX3d& s = p->snapshot->edited->candidate.samples;
       for (int i = 0; i < s.rows(); ++i) {
-        const Eigen::Vector4f c = m.view_projection() * Eigen::Vector4f(s(i, 0), s(i, 1), s(i, 2), 1);
-        const double x = view_x() + (c.x() / c.w() * 0.5 + 0.5) * view_w();
-        const double y = (1.0 - (c.y() / c.w() * 0.5 + 0.5)) * fb_h();
-        pts.push_back({x, y});
+        const Vec3 q = s.row(i).transpose();
+        const Vec2 px = to_screen(m, q);
+        const auto hit = surface_at(*p, px.x(), px.y());
+        const bool visible =
+            hit && (q - m.eye).norm() - (*hit - m.eye).norm() < 3.0 * radius;
+        pts.push_back({px.x(), px.y(), visible});
       }
     }
+    glfwSwapBuffers(glfw);
     write_file_atomically(file, nlohmann::json({{"width", fb_w()}, {"height", fb_h()},
                                                 {"points", pts}}).dump() + "\n");
   }
@@ -188,7 +194,7 @@ struct Window : ViewportHooks {
 
   // --- Picking in the viewport (local pixel coordinates from the window's mouse position).
   std::optional<Vec3> surface_at(const Published& p, double mx, double my) const {
-    return Renderer::pick(matrices(p), view_w(), fb_h(), mx - view_x(), my);
+    return Renderer::pick(matrices(p), view_x(), view_w(), fb_h(), mx - view_x(), my);
   }
   Vec2 to_screen(const CameraMatrices& m, const Vec3& q) const {
     const Eigen::Vector4f c = m.view_projection() * Eigen::Vector4f(q.x(), q.y(), q.z(), 1.0f);

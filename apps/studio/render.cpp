@@ -421,12 +421,12 @@ std::vector<unsigned char> Renderer::read_pixels(int width, int height) {
   return flipped;
 }
 
-std::optional<Vec3> Renderer::pick(const CameraMatrices& cam, int width, int height, double x,
-                                   double y) {
+std::optional<Vec3> Renderer::pick(const CameraMatrices& cam, int x0, int width, int height,
+                                   double x, double y) {
   const int px = static_cast<int>(x), py = height - 1 - static_cast<int>(y);
   if (px < 0 || py < 0 || px >= width || py >= height) return std::nullopt;
   float depth = 1.0f;
-  glReadPixels(px, py, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, &depth);
+  glReadPixels(x0 + px, py, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, &depth);
   if (depth >= 1.0f) return std::nullopt;
   const Eigen::Vector4f ndc((px + 0.5f) / width * 2.0f - 1.0f, (py + 0.5f) / height * 2.0f - 1.0f,
                             depth * 2.0f - 1.0f, 1.0f);

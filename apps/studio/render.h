@@ -47,10 +47,10 @@ class Renderer {
   void draw(const Published& state, const CameraMatrices& cam, const DrawOptions& options);
   // The frame buffer as RGB rows from the top, w x h.
   static std::vector<unsigned char> read_pixels(int width, int height);
-  // The depth at a pixel (y from the top) turned into a world point; nothing when the pixel shows
-  // the background.
-  static std::optional<Vec3> pick(const CameraMatrices& cam, int width, int height, double x,
-                                  double y);
+  // The depth at a pixel of the viewport (x0 its left edge in the framebuffer; x, y within it,
+  // y from the top) turned into a world point; nothing when the pixel shows the background.
+  static std::optional<Vec3> pick(const CameraMatrices& cam, int x0, int width, int height,
+                                  double x, double y);
 
  private:
   struct Impl;
