@@ -43,3 +43,31 @@ if(WS_SYSTEM_PYTHON)
 else()
   message(WARNING "no /usr/bin/python3: the Python tests are not run (scripts/install-deps.sh)")
 endif()
+
+# WireSculpt Studio (docs/studio.md). The action layer is tested without a window; the app itself
+# by scripted sessions under Xvfb with Mesa's software OpenGL, whose screenshots are checked by
+# apps/studio/tests/check_shots.py. Without xvfb-run (or without the GL packages) those are not run.
+set(WS_STUDIO_TESTS ${PROJECT_SOURCE_DIR}/apps/studio/tests)
+add_executable(studio_actions_tests ${WS_STUDIO_TESTS}/actions_test.cpp)
+target_link_libraries(studio_actions_tests PRIVATE ws_studio_actions ws_test_support GTest::gtest_main)
+gtest_discover_tests(studio_actions_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+find_program(WS_XVFB_RUN xvfb-run)
+if(WS_STUDIO_BUILT AND WS_XVFB_RUN AND WS_SYSTEM_PYTHON)
+  add_test(NAME Studio.ScriptedSessionSpot
+           COMMAND ${WS_SYSTEM_PYTHON} ${WS_STUDIO_TESTS}/test_scripted.py
+                   --studio $<TARGET_FILE:wiresculpt_studio> --model ${PROJECT_SOURCE_DIR}/data/models/spot.obj
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/studio-spot)
+  add_test(NAME Studio.ScriptedSessionShared
+           COMMAND ${WS_SYSTEM_PYTHON} ${WS_STUDIO_TESTS}/test_scripted.py
+                   --studio $<TARGET_FILE:wiresculpt_studio> --shared penguin_3362v.obj
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/studio-shared)
+  add_test(NAME Studio.ScriptFailures
+           COMMAND ${WS_SYSTEM_PYTHON} ${WS_STUDIO_TESTS}/test_scripted.py
+                   --studio $<TARGET_FILE:wiresculpt_studio> --model ${PROJECT_SOURCE_DIR}/data/models/spot.obj
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/studio-failures --failures)
+  set_tests_properties(Studio.ScriptedSessionSpot Studio.ScriptedSessionShared Studio.ScriptFailures
+                       PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1;WS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+elseif(NOT WS_XVFB_RUN)
+  message(STATUS "xvfb-run not found (xvfb, xauth): the studio's scripted window tests are not run")
+endif()

@@ -109,7 +109,7 @@ Studio::Studio() { publish(); }
 void Studio::open(const std::filesystem::path& model, const Progress& progress) {
   if (model.empty()) throw OptionError("open", "open needs a model file");
   // Keep what was set before (the window's panel), drop the previous model's views collection.
-  nlohmann::json keep = session_.is_open() ? to_json(session_.params()) : nlohmann::json::object();
+  nlohmann::json keep = session_.is_open() ? to_json(session_.params()) : preset_;
   Session next;
   next.open(model, keep);
   next.update(progress, Stage::kModel);  // reads the model now, so errors show at once
@@ -126,7 +126,10 @@ StageSet Studio::set(const nlohmann::json& options) {
   if (!session_.is_open()) {
     // Nothing open yet: check the values against a throwaway parameter set.
     GenerateParams p;
+    set_params(p, preset_);
     set_params(p, options);
+    preset_.update(options);
+    publish();
     return {};
   }
   StageSet s = session_.set(options);
@@ -284,7 +287,9 @@ void Studio::publish() {
     p->can_undo = session_.can_undo();
     p->can_redo = session_.can_redo();
   } else {
-    p->params = to_json(GenerateParams{});
+    GenerateParams g;
+    set_params(g, preset_);
+    p->params = to_json(g);
   }
   p->fabrication = to_json(fabrication_);
   p->collected_views = collected_;

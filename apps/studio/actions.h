@@ -129,6 +129,7 @@ class Studio {
   void publish();
   void refresh_markers();
   Session session_;
+  nlohmann::json preset_ = nlohmann::json::object();  // set before a model was opened
   FabricationParams fabrication_;
   std::vector<ViewDirection> collected_;
   Markers markers_;

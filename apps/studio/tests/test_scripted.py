@@ -1,0 +1,165 @@
+#!/usr/bin/env python3
+"""Scripted sessions of wiresculpt-studio under Xvfb with Mesa's software OpenGL (docs/studio.md):
+generate, switch candidates, edit, undo and redo, fabricate, export and orbit, asserting on the
+session's state (the script's "state" files) and on the screenshots (check_shots.py).
+
+usage: test_scripted.py --studio BIN (--model FILE | --shared NAME) --work DIR [--failures]
+Exit 77 (skipped) when xvfb-run or the shared model is missing.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+
+
+def fail(msg):
+    print("FAIL:", msg)
+    sys.exit(1)
+
+
+def shared_model(name):
+    candidates = []
+    if os.environ.get("WS_MODELS_DIR"):
+        candidates.append(Path(os.environ["WS_MODELS_DIR"]))
+    src = Path(os.environ.get("WS_SOURCE_DIR", HERE.parents[2]))
+    candidates += [src.parent / "shared" / "models", src / ".." / "shared" / "models"]
+    for d in candidates:
+        if (d / name).is_file():
+            return d / name
+    return None
+
+
+def obj_vertices(path):
+    out = []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("v "):
+                out.append([float(x) for x in line.split()[1:4]])
+    return out
+
+
+def run_studio(studio, work, model, script, window="1280x800"):
+    (work / "script.json").write_text(json.dumps(script, indent=1))
+    cmd = ["xvfb-run", "-a", "-s", "-screen 0 1400x900x24", str(studio), str(model),
+           "--script", str(work / "script.json"), "--window", window]
+    env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=str(work))
+    return subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True, timeout=580)
+
+
+def load(work, name):
+    return json.loads((work / name).read_text())
+
+
+def session_test(studio, work, model):
+    verts = obj_vertices(model)
+    p = verts[len(verts) * 37 // 100]
+    q = verts[len(verts) * 81 // 100]
+    quick = {"resolution": 80, "M": 4, "K": 3, "max-sites": 8}
+    script = [
+        {"set": quick},
+        {"generate": {}},
+        {"state": "s1.json"},
+        {"screenshot": "c1.png"}, {"wire_pixels": "c1.json"},
+        {"select": 2},
+        {"screenshot": "c2.png"}, {"wire_pixels": "c2.json"},
+        {"select": 1},
+        {"add_site": p},
+        {"state": "s2.json"},
+        {"undo": {}},
+        {"state": "s3.json"},
+        {"redo": {}},
+        {"drag": q},
+        {"state": "s4.json"},
+        {"screenshot": "edited.png"}, {"wire_pixels": "edited.json"},
+        {"undo": {}}, {"undo": {}},
+        {"state": "s5.json"},
+        {"fabricate": "pack"},
+        {"export": "wire.usda"},
+        {"view": "right"},
+        {"orbit": [60, 6]},
+        {"screenshot": "orbit.png"}, {"wire_pixels": "orbit.json"},
+    ]
+    r = run_studio(studio, work, model, script)
+    if r.returncode != 0:
+        fail(f"studio exited {r.returncode}: {r.stderr}")
+    s1, s2, s3, s4, s5 = (load(work, f"s{i}.json") for i in range(1, 6))
+    if len(s1["candidates"]) < 2 or s1["selected"] != 1 or s1["stale"]:
+        fail(f"after generate: {s1}")
+    if [e["op"] for e in s2["edits"]] != ["add_site"] or not s2["can_undo"]:
+        fail(f"after add_site: {s2['edits']}")
+    if s3["edits"] or not s3["can_redo"]:
+        fail(f"after undo: {s3['edits']}")
+    if abs(s3["edited"]["E"] - s1["candidates"][0]["E"]) > 1e-9:
+        fail("undo did not give back the generated candidate's E")
+    if [e["op"] for e in s4["edits"]] != ["add_site", "drag"]:
+        fail(f"after redo and drag: {s4['edits']}")
+    if s5["edits"] or not s5["can_redo"]:
+        fail(f"after two undos: {s5['edits']}")
+    report = json.loads((work / "pack" / "report.json").read_text())
+    if not report.get("cut_length_mm", 0) > 0:
+        fail("the pack's report has no cut length")
+    if "BasisCurves" not in (work / "wire.usda").read_text():
+        fail("wire.usda holds no curve")
+    checks = [["c1.png", "c1.json", "c2.png", "edited.png"], ["c2.png", "c2.json"],
+              ["edited.png", "edited.json"], ["orbit.png", "orbit.json", "c1.png"]]
+    for args in checks:
+        c = subprocess.run([sys.executable, str(HERE / "check_shots.py")] + [str(work / a) for a in args],
+                           capture_output=True, text=True)
+        print(c.stdout.strip())
+        if c.returncode != 0:
+            fail(c.stdout + c.stderr)
+
+
+def failure_test(studio, work, model):
+    r = run_studio(studio, work, model, [{"set": {"resolution": 80, "M": 4, "K": 3}},
+                                         {"generate": {}}, {"select": 99}, {"state": "never.json"}])
+    if r.returncode != 2 or "action 3 (select)" not in r.stderr or "rank" not in r.stderr:
+        fail(f"select 99: exit {r.returncode}, {r.stderr!r}")
+    if (work / "never.json").exists():
+        fail("actions after a failed one were run")
+    r = run_studio(studio, work, model, [{"open": "no-such-model.obj"}])
+    if r.returncode != 2 or "action 1 (open): error:" not in r.stderr or "no-such-model.obj" not in r.stderr:
+        fail(f"missing model: exit {r.returncode}, {r.stderr!r}")
+    (work / "script.json").write_text("[{\"generate\": ")
+    env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=str(work))
+    r = subprocess.run(["xvfb-run", "-a", str(studio), "--script", str(work / "script.json")],
+                       cwd=work, env=env, capture_output=True, text=True, timeout=120)
+    if r.returncode != 2 or "not valid JSON" not in r.stderr:
+        fail(f"broken script: exit {r.returncode}, {r.stderr!r}")
+    r = subprocess.run([str(studio), "--window", "12"], capture_output=True, text=True)
+    if r.returncode != 2 or "--window" not in r.stderr:
+        fail(f"--window 12: exit {r.returncode}, {r.stderr!r}")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--studio", required=True)
+    ap.add_argument("--model")
+    ap.add_argument("--shared")
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--failures", action="store_true")
+    a = ap.parse_args()
+    if not shutil.which("xvfb-run"):
+        print("skipped: no xvfb-run")
+        sys.exit(77)
+    model = Path(a.model) if a.model else shared_model(a.shared)
+    if model is None:
+        print(f"skipped: shared model {a.shared} not available")
+        sys.exit(77)
+    work = Path(a.work)
+    shutil.rmtree(work, ignore_errors=True)
+    work.mkdir(parents=True)
+    if a.failures:
+        failure_test(a.studio, work, model.resolve())
+    else:
+        session_test(a.studio, work, model.resolve())
+    print("ok")
+
+
+if __name__ == "__main__":
+    main()
