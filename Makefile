@@ -1,5 +1,5 @@
 # What a user types. Every target installs missing Debian packages first (scripts/install-deps.sh).
-.PHONY: all deps build test demo bench asan fuzz format clean maya-module
+.PHONY: all deps build studio test demo bench asan fuzz format clean maya-module
 
 JOBS ?= $(shell nproc)
 FUZZ_SECONDS ?= 30
@@ -13,6 +13,13 @@ build: deps
 	@cmake --preset release >/dev/null
 	@cmake --build --preset release -j $(JOBS)
 	@echo "built: build/bin/wiresculpt"
+
+# WireSculpt Studio (docs/studio.md): build/bin/wiresculpt-studio. `make build` builds it too when
+# the GL packages are installed.
+studio: deps
+	@cmake --preset release >/dev/null
+	@cmake --build --preset release -j $(JOBS) --target wiresculpt_studio
+	@echo "built: build/bin/wiresculpt-studio (start it with: build/bin/wiresculpt-studio data/models/spot.obj)"
 
 test: build
 	@ctest --preset release -j $(JOBS)

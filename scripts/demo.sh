@@ -44,3 +44,11 @@ echo "  pack/template.pdf       1:1 templates to print; pack/steps.md the bendin
 echo "  pack/wire.obj .ma .usda the curve for Blender and Maya; pack/tube.stl the wire as a mesh"
 echo
 echo "Look at $OUT/wires/overview.svg"
+echo
+if [ -x build/bin/wiresculpt-studio ]; then
+  echo "== WireSculpt Studio: design, edit and make the wire in a window (docs/studio.md)"
+  echo "  build/bin/wiresculpt-studio $MODEL"
+else
+  echo "== WireSculpt Studio was not built (needs libimgui-dev, libglfw3-dev, libgl-dev:"
+  echo "   scripts/install-deps.sh); then: make studio && build/bin/wiresculpt-studio $MODEL"
+fi

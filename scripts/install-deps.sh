@@ -17,6 +17,8 @@ PACKAGES=(
   poppler-utils                       # pdftotext: the test that the templates' text is searchable
   locales                             # localedef's charmaps: the test of numbers under a comma locale
   python3 time                        # make bench: timing whole processes and writing the report
+  libimgui-dev libglfw3-dev libgl-dev # WireSculpt Studio: Dear ImGui (GLFW + OpenGL 3 backends), GLFW 3.3, GL
+  xvfb xauth libgl1-mesa-dri          # the studio's tests: a virtual X display, Mesa's software OpenGL
 )
 
 missing=()

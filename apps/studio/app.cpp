@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <thread>
 
 #include "render.h"
 #include "wiresculpt/core/error.h"
@@ -769,8 +770,13 @@ int run_app(const AppOptions& options) {
     w->renderer = std::make_unique<Renderer>();
     glfwSetDropCallback(glfw, drop_callback);
 
+    // While the engine works the window keeps drawing, at about 30 frames a second so that the
+    // frames do not take the worker's processor.
     auto wait = [&] {
-      while (w->worker.busy()) w->frame();
+      while (w->worker.busy()) {
+        w->frame();
+        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      }
       w->frame();
     };
     if (!options.model.empty()) {
