@@ -33,6 +33,13 @@ else
   echo "bench: $MODELS/nefertiti_49971v.obj not found; skipping the whole-process comparison"
 fi
 
+# The studio's frame times on software OpenGL (scripts/bench_studio.py), when it is built.
+rm -f "$OUT/studio.json"
+if [ -x build/bin/wiresculpt-studio ] && command -v xvfb-run >/dev/null && [ -f "$MODELS/nefertiti_49971v.obj" ]; then
+  echo "bench: wiresculpt-studio frame times (Xvfb, software OpenGL)"
+  /usr/bin/python3 scripts/bench_studio.py build/bin/wiresculpt-studio "$MODELS/nefertiti_49971v.obj" > "$OUT/studio.json"
+fi
+
 python3 scripts/bench_report.py "$OUT" > "$OUT/BENCHMARKS.md.tmp"
 mv "$OUT/BENCHMARKS.md.tmp" docs/BENCHMARKS.md
 echo "bench: wrote docs/BENCHMARKS.md"

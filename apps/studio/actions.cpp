@@ -150,13 +150,12 @@ void Studio::set_fabrication(const nlohmann::json& options) {
 
 void Studio::generate(const Progress& progress) {
   if (!session_.is_open()) throw OptionError("open", "no model is open");
-  const int before = session_.has_selection() ? session_.edited().rank : 0;
   const bool search_stale = session_.stale().test(static_cast<int>(Stage::kSearch)) ||
                             session_.stale().test(static_cast<int>(Stage::kRanking));
   session_.update(progress);
   const int n = static_cast<int>(session_.candidates().size());
   if (n > 0 && (!session_.has_selection() || search_stale))
-    session_.select(before >= 1 && before <= n ? before : 1);
+    session_.select(1);  // a new ranking: its best
   refresh_markers();
   publish();
 }

@@ -87,7 +87,7 @@ class Studio {
   StageSet set(const nlohmann::json& options);  // params keys of generate
   void set_fabrication(const nlohmann::json& options);  // params keys of fabrication
   // Runs what is stale (the whole pipeline the first time) and chooses candidate 1 when nothing
-  // was chosen (or the chosen rank is gone).
+  // was chosen or the candidates were searched or ranked anew.
   void generate(const Progress& progress = {});
   // The camera's view (and the collected ones) become the "view" parameter; then generate.
   void generate_from_view(const Progress& progress = {});

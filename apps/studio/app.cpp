@@ -43,7 +43,7 @@ struct Window : ViewportHooks {
   DrawOptions draw;
   bool auto_run = true;
   bool true_gauge = false;
-  float tube_lbar = 0.25f;  // tube radius in units of the mean edge length
+  float tube_lbar = 0.4f;  // tube radius in units of the mean edge length
   Tool tool = Tool::kOrbit;
   std::vector<std::string> log;
   std::map<std::string, nlohmann::json> pending;  // values set but not yet published
@@ -57,8 +57,9 @@ struct Window : ViewportHooks {
   bool pressing = false, moved = false, dragging_wire = false;
   double press_x = 0, press_y = 0, last_x = 0, last_y = 0;
   int press_button = -1;
-  std::vector<double> frame_ms;
+  std::vector<std::vector<double>> frame_ms;  // per orbit of a script
   float move_arc = 0.0f;
+  std::optional<std::vector<std::string>> open_panels;  // set by a script's "panels" action
   float smoothness = 0.0f;
 
   int fb_w() const {
@@ -98,6 +99,7 @@ struct Window : ViewportHooks {
 
   // --- ViewportHooks (scripts).
   void orbit(double degrees, int frames) override {
+    frame_ms.emplace_back();
     for (int i = 0; i < frames; ++i) {
       Camera c = studio.camera();
       c.azimuth_deg += degrees / frames;
@@ -105,7 +107,7 @@ struct Window : ViewportHooks {
       const auto t0 = std::chrono::steady_clock::now();
       frame();
       glFinish();
-      frame_ms.push_back(
+      frame_ms.back().push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
   }
@@ -356,7 +358,7 @@ struct Window : ViewportHooks {
         bool on = false;
         if (ImGui::Checkbox(("auto " + key).c_str(), &on) && on) out = e["default"].is_null() ? nlohmann::json(lo > -1e299 ? lo : 0.0) : e["default"];
       } else {
-        if (has_min && has_max && hi - lo < 1e6) {
+        if (has_min && has_max && hi - lo <= 1000.0) {
           changed = ImGui::SliderScalar(key.c_str(), ImGuiDataType_Double, &v, &lo, &hi, "%.4g");
         } else {
           changed = ImGui::InputDouble(key.c_str(), &v, 0.0, 0.0, "%.6g",
@@ -442,7 +444,7 @@ struct Window : ViewportHooks {
       const std::string g = e.value("group", "");
       if (g != group) {
         group = g;
-        open = ImGui::TreeNode(g.c_str());
+        open = ImGui::TreeNodeEx(g.c_str(), ImGuiTreeNodeFlags_DefaultOpen);
         if (open) ImGui::TreePop();  // the entries follow, indented by hand
       }
       if (!open) continue;
@@ -464,25 +466,32 @@ struct Window : ViewportHooks {
     }
   }
 
+  bool header(const char* name, bool default_open) {
+    if (open_panels)
+      ImGui::SetNextItemOpen(std::find(open_panels->begin(), open_panels->end(), name) !=
+                             open_panels->end());
+    return ImGui::CollapsingHeader(name, default_open ? ImGuiTreeNodeFlags_DefaultOpen : 0);
+  }
+
   void panels(const Published& p) {
     ImGui::SetNextWindowPos(ImVec2(0, 0));
     ImGui::SetNextWindowSize(ImVec2(kPanelWidth, static_cast<float>(fb_h())));
     ImGui::Begin("WireSculpt Studio", nullptr,
                  ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
     status_line(p);
-    if (ImGui::CollapsingHeader("Model", ImGuiTreeNodeFlags_DefaultOpen)) model_panel(p);
-    if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) view_panel(p);
-    if (ImGui::CollapsingHeader("Parameters")) {
+    if (header("Model", true)) model_panel(p);
+    if (header("View", true)) view_panel(p);
+    if (header("Parameters", false)) {
       ImGui::Checkbox("re-run automatically", &auto_run);
       if (!auto_run && ImGui::Button("Generate"))
         submit("generate", [this](const Progress& pr) { studio.generate(pr); });
       static const nlohmann::json table = param_table_json();
       param_panel(table["generate"], p.params, false);
     }
-    if (ImGui::CollapsingHeader("Candidates", ImGuiTreeNodeFlags_DefaultOpen)) candidates_panel(p);
-    if (ImGui::CollapsingHeader("Edit", ImGuiTreeNodeFlags_DefaultOpen)) edit_panel(p);
-    if (ImGui::CollapsingHeader("Make it")) make_panel(p);
-    if (ImGui::CollapsingHeader("Messages")) {
+    if (header("Candidates", true)) candidates_panel(p);
+    if (header("Edit", true)) edit_panel(p);
+    if (header("Make it", false)) make_panel(p);
+    if (header("Messages", false)) {
       for (auto it = log.rbegin(); it != log.rend(); ++it) ImGui::TextWrapped("%s", it->c_str());
     }
     ImGui::End();
@@ -501,7 +510,7 @@ struct Window : ViewportHooks {
       ImGui::TextWrapped("%s", e->c_str());
       ImGui::PopStyleColor();
     } else {
-      ImGui::TextDisabled("%s", p.stale.empty() ? "ready" : "ready (parameters changed)");
+      ImGui::TextDisabled("%s", p.stale.empty() ? "ready" : "ready (not generated with these parameters yet)");
     }
     ImGui::Separator();
   }
@@ -626,7 +635,7 @@ struct Window : ViewportHooks {
     if (ImGui::SliderInt("candidate", &sel, 1, static_cast<int>(cands.size())))
       submit("select", [this, sel](const Progress&) { studio.select(sel); });
     const CameraMatrices m = matrices(p);
-    const float tw = 112, th = 92;
+    const float tw = 104, th = 88;
     for (std::size_t i = 0; i < cands.size(); ++i) {
       const Candidate& c = cands[i];
       if (i % 3) ImGui::SameLine();
@@ -643,7 +652,8 @@ struct Window : ViewportHooks {
       const Eigen::MatrixX3d& s = c.samples;
       std::vector<ImVec2> pts;
       float x0 = 1e30f, x1 = -1e30f, y0 = 1e30f, y1 = -1e30f;
-      for (int k = 0; k < s.rows(); ++k) {
+      const int step = std::max<int>(1, static_cast<int>(s.rows() / 160));  // a thumbnail's detail
+      for (int k = 0; k < s.rows(); k += step) {
         const Vec3 q = s.row(k).transpose();
         const float x = static_cast<float>((q - m.eye).dot(m.right));
         const float y = static_cast<float>(-(q - m.eye).dot(m.up));
@@ -656,8 +666,8 @@ struct Window : ViewportHooks {
                    o.y + 4 + (q.y - y0) * sc + (th - 8 - (y1 - y0) * sc) / 2);
       if (!pts.empty()) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), IM_COL32(242, 115, 20, 255), ImDrawFlags_Closed, 1.5f);
       dl->AddText(ImVec2(o.x + 3, o.y + 2), IM_COL32(220, 220, 220, 255), std::to_string(i + 1).c_str());
-      ImGui::Text("E %.3g", c.energy.E);
-      ImGui::Text("L %.3g  cov %.0f%%", c.metrics.wire_length, 100.0 * c.metrics.feature_coverage);
+      ImGui::Text("E %.3g cov %.0f%%", c.energy.E, 100.0 * c.metrics.feature_coverage);
+      ImGui::Text("L %.4g", c.metrics.wire_length);
       ImGui::EndGroup();
     }
   }
@@ -786,15 +796,48 @@ int run_app(const AppOptions& options) {
     if (!options.script.empty()) {
       try {
         const nlohmann::json script = read_script(options.script);
+        std::size_t background = script.size();  // a background generate under way
+        auto finish_background = [&] {
+          if (background == script.size()) return true;
+          wait();
+          const std::size_t b = background;
+          background = script.size();
+          if (auto e = w->worker.last_error()) {
+            std::fprintf(stderr, "wiresculpt-studio: %s: %s\n", options.script.string().c_str(),
+                         script_failure(b, script[b], *e).c_str());
+            code = 2;
+            return false;
+          }
+          return true;
+        };
         for (std::size_t i = 0; i < script.size() && code == 0; ++i) {
           const nlohmann::json& a = script[i];
           const std::string key = a.is_object() && a.size() == 1 ? a.begin().key() : "";
           try {
             if (key == "screenshot" || key == "orbit" || key == "view") {
               w->studio.run(a, w.get());
+            } else if (key == "panels") {
+              // Which panels are open (the others are closed), for the documentation's pictures.
+              w->open_panels = a["panels"].get<std::vector<std::string>>();
+              w->frame();
+              w->open_panels.reset();
+            } else if (key == "tool") {
+              static const char* names[] = {"orbit", "add site", "remove site", "drag wire",
+                                            "lock piece", "unlock piece"};
+              const std::string t = a["tool"].get<std::string>();
+              const auto* it = std::find(std::begin(names), std::end(names), t);
+              if (it == std::end(names)) throw OptionError("tool", "unknown tool \"" + t + "\"");
+              w->tool = static_cast<Tool>(it - std::begin(names));
             } else if (key == "wire_pixels") {
               w->wire_pixels(a.begin().value().get<std::string>());
+            } else if (key == "generate" && a["generate"].is_object() &&
+                       a["generate"].value("background", false)) {
+              // Runs while the next viewport actions draw (the benchmark of frames while the
+              // engine works); the next engine action waits for it.
+              w->worker.submit(key, [&, a](const Progress& pr) { w->studio.run(a, w.get(), pr); });
+              background = i;
             } else {
+              if (!finish_background()) break;
               w->worker.submit(key, [&, a](const Progress& pr) { w->studio.run(a, w.get(), pr); });
               wait();
               if (auto e = w->worker.last_error()) {
@@ -809,6 +852,7 @@ int run_app(const AppOptions& options) {
             code = 2;
           }
         }
+        if (code == 0) finish_background();
       } catch (const Error& e) {
         std::fprintf(stderr, "wiresculpt-studio: error: %s\n", e.what());
         code = 2;
@@ -826,7 +870,7 @@ int run_app(const AppOptions& options) {
     }
     if (code == 0 && !options.frame_times.empty()) {
       try {
-        write_file_atomically(options.frame_times, nlohmann::json({{"frame_ms", w->frame_ms}}).dump() + "\n");
+        write_file_atomically(options.frame_times, nlohmann::json({{"orbits_frame_ms", w->frame_ms}}).dump() + "\n");
       } catch (...) {
         std::fprintf(stderr, "wiresculpt-studio: %s\n", describe_error(std::current_exception()).c_str());
         code = 2;

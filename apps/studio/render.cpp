@@ -361,6 +361,10 @@ void Renderer::draw(const Published& state, const CameraMatrices& cam, const Dra
   glPolygonOffset(1.0f, 1.0f);
   d.set_vec(d.mesh_prog, "color", 0.72f, 0.72f, 0.70f);
   glUniform1f(glGetUniformLocation(d.mesh_prog, "specular"), 0.05f);
+  // The working mesh and the tube are closed and outward-oriented: culling their back faces
+  // halves what software OpenGL rasterises.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
   glBindVertexArray(d.model_buf.vao);
   glDrawElements(GL_TRIANGLES, d.model_buf.count, GL_UNSIGNED_INT, nullptr);
   glDisable(GL_POLYGON_OFFSET_FILL);
@@ -370,6 +374,7 @@ void Renderer::draw(const Published& state, const CameraMatrices& cam, const Dra
     glBindVertexArray(d.tube_buf.vao);
     glDrawElements(GL_TRIANGLES, d.tube_buf.count, GL_UNSIGNED_INT, nullptr);
   }
+  glDisable(GL_CULL_FACE);
 
   glUseProgram(d.flat_prog);
   d.set_mat(d.flat_prog, "vp", vp);
