@@ -85,6 +85,9 @@ struct Window : ViewportHooks {
   }
   void submit_set(const nlohmann::json& values) {
     for (auto it = values.begin(); it != values.end(); ++it) pending[it.key()] = it.value();
+    // A slider dragged changes its value every frame: a newer value replaces the run of an older
+    // one (a cancelled update leaves the session as it was; the value itself is set again).
+    if (auto_run && worker.status().label == "set") worker.cancel();
     submit("set", [this, values](const Progress& pr) {
       studio.set(values);
       if (auto_run) studio.generate(pr);
@@ -221,11 +224,11 @@ struct Window : ViewportHooks {
   // The piece (counted from the start) of the wire point nearest the mouse (within 10 px), or -1.
   int piece_near(const Published& p, double mx, double my) const {
     if (!p.snapshot || !p.snapshot->edited || !p.snapshot->model) return -1;
-    static const EditedCandidate* cached = nullptr;
+    static std::shared_ptr<const EditedCandidate> cached;  // held: its address stays its own
     static FlatWire flat;
-    if (cached != p.snapshot->edited.get()) {
+    if (cached != p.snapshot->edited) {
       flat = flatten(p.snapshot->edited->wire, p.snapshot->model->working.mesh);
-      cached = p.snapshot->edited.get();
+      cached = p.snapshot->edited;
     }
     const CameraMatrices m = matrices(p);
     int best = -1;

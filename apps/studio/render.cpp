@@ -205,12 +205,13 @@ Eigen::Matrix4f perspective(double fovy, double aspect, double n, double f) {
 CameraMatrices camera_matrices(const Camera& camera, const SessionSnapshot* snapshot, UpAxis up,
                                int width, int height) {
   // The model's centre and bounding-sphere radius, kept per model (the window's thread only).
-  static const Model* cached = nullptr;
+  // (Held, so that a later model cannot be taken for it at the same address.)
+  static std::shared_ptr<const Model> cached;
   static Vec3 center = Vec3::Zero();
   static double radius = 1.0;
   const Model* model = snapshot ? snapshot->model.get() : nullptr;
-  if (model != cached) {
-    cached = model;
+  if (model != cached.get()) {
+    cached = snapshot ? snapshot->model : nullptr;
     if (model && model->working.mesh.num_vertices() > 0) {
       const View v = make_view(ViewDirection{}, model->working.mesh.V);
       center = v.target;
@@ -245,11 +246,14 @@ struct Renderer::Impl {
   const Model* model = nullptr;
   const FeatureStage* features = nullptr;
   const EditedCandidate* edited = nullptr;
+  const FeatureStage* sites_features = nullptr;
+  const EditedCandidate* sites_edited = nullptr;
   double tube_radius = -1.0;
   Buffer model_buf, lines_buf, sites_buf, tube_buf, pieces_buf, tight_buf, contacts_buf;
   std::vector<std::pair<int, int>> piece_ranges;  // per piece from the start: [first, count) of pieces_buf
-  const Markers* markers_seen = nullptr;
-  std::shared_ptr<const Published> holding;  // keeps what the buffers were made from alive
+  Markers markers_seen;
+  // What the buffers were made from, held so that its addresses cannot be reused meanwhile.
+  std::shared_ptr<const SessionSnapshot> holding;
 
   void set_mat(GLuint prog, const char* name, const Eigen::Matrix4f& m) {
     glUniformMatrix4fv(glGetUniformLocation(prog, name), 1, GL_FALSE, m.data());
@@ -286,6 +290,8 @@ void Renderer::draw(const Published& state, const CameraMatrices& cam, const Dra
     d.model = model;
     d.features = nullptr;
     d.edited = nullptr;
+    d.sites_features = nullptr;
+    d.sites_edited = nullptr;
     if (model) d.model_buf = upload_mesh(model->working.mesh);
   }
   if (model && features != d.features) {
@@ -300,10 +306,23 @@ void Renderer::draw(const Published& state, const CameraMatrices& cam, const Dra
           push(seg, surface_position(m, l.points[i - 1]));
           push(seg, surface_position(m, l.points[i]));
         }
-      for (const Landmark& s : features->landmarks.sites) push(pts, s.position);
       d.lines_buf = upload_points(seg);
-      d.sites_buf = upload_points(pts);
     }
+  }
+  // The sites: the chosen wire's (with the ones added, without the ones removed), else the
+  // landmark set's.
+  if (model && (features != d.sites_features || edited != d.sites_edited)) {
+    d.sites_buf.release();
+    d.sites_features = features;
+    d.sites_edited = edited;
+    std::vector<float> pts;
+    if (edited) {
+      for (const WireSite& s : edited->wire.sites)
+        if (!s.removed) push(pts, s.landmark.position);
+    } else if (features) {
+      for (const Landmark& s : features->landmarks.sites) push(pts, s.position);
+    }
+    d.sites_buf = upload_points(pts);
   }
   if (model && (edited != d.edited || radius != d.tube_radius)) {
     d.tube_buf.release();
@@ -334,7 +353,8 @@ void Renderer::draw(const Published& state, const CameraMatrices& cam, const Dra
       d.pieces_buf = upload_points(seg);
     }
   }
-  if (&state.markers != d.markers_seen) {
+  if (state.markers.tight_spots != d.markers_seen.tight_spots ||
+      state.markers.contacts != d.markers_seen.contacts || !d.tight_buf.vao) {
     d.tight_buf.release();
     d.contacts_buf.release();
     std::vector<float> t, c;
@@ -342,8 +362,10 @@ void Renderer::draw(const Published& state, const CameraMatrices& cam, const Dra
     for (const Vec3& p : state.markers.contacts) push(c, p);
     d.tight_buf = upload_points(t);
     d.contacts_buf = upload_points(c);
-    d.markers_seen = &state.markers;
+    d.markers_seen = state.markers;
   }
+
+  d.holding = state.snapshot;
 
   glEnable(GL_DEPTH_TEST);
   glClearColor(0.18f, 0.19f, 0.22f, 1.0f);
