@@ -824,6 +824,21 @@ int run_app(const AppOptions& options) {
               w->open_panels = a["panels"].get<std::vector<std::string>>();
               w->frame();
               w->open_panels.reset();
+            } else if (key == "show") {
+              // The viewport's overlays, as the View panel's boxes: wire, feature_lines, sites,
+              // markers.
+              const nlohmann::json& v = a["show"];
+              if (!v.is_object()) throw OptionError("show", "show takes {\"wire\": false, ...}");
+              for (auto it = v.begin(); it != v.end(); ++it) {
+                bool* flag = it.key() == "wire"            ? &w->draw.wire
+                             : it.key() == "feature_lines" ? &w->draw.feature_lines
+                             : it.key() == "sites"         ? &w->draw.sites
+                             : it.key() == "markers"       ? &w->draw.markers
+                                                           : nullptr;
+                if (!flag || !it.value().is_boolean())
+                  throw OptionError("show", "show: unknown overlay or not true/false: " + it.key());
+                *flag = it.value().get<bool>();
+              }
             } else if (key == "tool") {
               static const char* names[] = {"orbit", "add site", "remove site", "drag wire",
                                             "lock piece", "unlock piece"};

@@ -66,8 +66,10 @@ def pixel(img, x, y):
 
 
 def is_wire(rgb):
+    """The wire's orange (app: 0.95, 0.45, 0.08), lit or in shade: its hue, not its brightness.
+    Not the grey model, the blue feature lines, the red and magenta markers or the background."""
     r, g, b = rgb
-    return r > 140 and b < 110 and r - g > 45 and g - b > 10
+    return r >= 70 and 0.3 < g / r < 0.65 and b / r < 0.25
 
 
 def main():

@@ -83,6 +83,8 @@ def session_test(studio, work, model):
         {"view": "right"},
         {"orbit": [60, 6]},
         {"screenshot": "orbit.png"}, {"wire_pixels": "orbit.json"},
+        {"show": {"wire": False}},
+        {"screenshot": "no_wire.png"},
     ]
     r = run_studio(studio, work, model, script)
     if r.returncode != 0:
@@ -113,6 +115,11 @@ def session_test(studio, work, model):
         print(c.stdout.strip())
         if c.returncode != 0:
             fail(c.stdout + c.stderr)
+    # The check sees the wire, not just any picture: without the wire drawn it fails.
+    c = subprocess.run([sys.executable, str(HERE / "check_shots.py"), str(work / "no_wire.png"),
+                        str(work / "orbit.json")], capture_output=True, text=True)
+    if c.returncode == 0 or "wire colour at only" not in c.stdout + c.stderr:
+        fail("the screenshot check passed a picture without the wire: " + c.stdout + c.stderr)
 
 
 def failure_test(studio, work, model):
