@@ -30,6 +30,9 @@ namespace {
 constexpr float kPanelWidth = 380.0f;
 
 enum class Tool { kOrbit, kAddSite, kRemoveSite, kDrag, kLock, kUnlock };
+const char* const kToolNames[] = {"orbit",     "add site",   "remove site",
+                                  "drag wire", "lock piece", "unlock piece"};
+const char* tool_name(Tool t) { return kToolNames[static_cast<int>(t)]; }
 
 struct Window;
 Window* g_window = nullptr;  // for GLFW's callbacks
@@ -684,11 +687,10 @@ struct Window : ViewportHooks {
     ImGui::Text("candidate %d: E %.4g  length %.4g  coverage %.0f%%", e.rank, e.candidate.energy.E,
                 e.candidate.metrics.wire_length, 100.0 * e.candidate.metrics.feature_coverage);
     ImGui::Text("%d pieces, %zu edits", e.wire.num_pieces(), e.edits.size());
-    const char* tools[] = {"orbit", "add site", "remove site", "drag wire", "lock piece", "unlock piece"};
     int t = static_cast<int>(tool);
     for (int i = 0; i < 6; ++i) {
       if (i % 3) ImGui::SameLine();
-      ImGui::RadioButton(tools[i], &t, i);
+      ImGui::RadioButton(kToolNames[i], &t, i);
     }
     tool = static_cast<Tool>(t);
     ImGui::TextDisabled("left drag: orbit, right drag or shift: pan, wheel: zoom");
@@ -824,6 +826,20 @@ int run_app(const AppOptions& options) {
               w->open_panels = a["panels"].get<std::vector<std::string>>();
               w->frame();
               w->open_panels.reset();
+            } else if (key == "click") {
+              // A click of the chosen tool at window pixel [x, y] (x right, y down), picked on
+              // the frame drawn now, exactly as the mouse's click is.
+              const nlohmann::json& v = a["click"];
+              if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+                throw OptionError("click", "click needs window pixels [x, y]");
+              w->frame(/*swap=*/false);
+              w->click(*w->studio.published(), v[0].get<double>(), v[1].get<double>());
+              glfwSwapBuffers(w->glfw);
+              if (!w->worker.busy() && w->tool != Tool::kOrbit)
+                throw OptionError("click", "nothing to " + std::string(tool_name(w->tool)) +
+                                               " at that pixel");
+              wait();
+              if (auto e = w->worker.last_error()) throw OptionError("click", *e);
             } else if (key == "show") {
               // The viewport's overlays, as the View panel's boxes: wire, feature_lines, sites,
               // markers.
@@ -840,12 +856,11 @@ int run_app(const AppOptions& options) {
                 *flag = it.value().get<bool>();
               }
             } else if (key == "tool") {
-              static const char* names[] = {"orbit", "add site", "remove site", "drag wire",
-                                            "lock piece", "unlock piece"};
-              const std::string t = a["tool"].get<std::string>();
-              const auto* it = std::find(std::begin(names), std::end(names), t);
-              if (it == std::end(names)) throw OptionError("tool", "unknown tool \"" + t + "\"");
-              w->tool = static_cast<Tool>(it - std::begin(names));
+              const std::string t = a["tool"].is_string() ? a["tool"].get<std::string>() : "";
+              const auto* it = std::find(std::begin(kToolNames), std::end(kToolNames), t);
+              if (it == std::end(kToolNames))
+                throw OptionError("tool", "unknown tool \"" + t + "\"");
+              w->tool = static_cast<Tool>(it - std::begin(kToolNames));
             } else if (key == "wire_pixels") {
               w->wire_pixels(a.begin().value().get<std::string>());
             } else if (key == "generate" && a["generate"].is_object() &&

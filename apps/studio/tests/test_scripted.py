@@ -115,6 +115,27 @@ def session_test(studio, work, model):
         print(c.stdout.strip())
         if c.returncode != 0:
             fail(c.stdout + c.stderr)
+    # Clicks in the viewport, picked as the mouse's are: a site added where the model is (the
+    # viewport's centre), then a piece locked where the wire was seen in the first picture.
+    seen = [(x, y) for x, y, vis in load(work, "c1.json")["points"] if vis]
+    wx, wy = seen[len(seen) // 2]
+    meta = load(work, "c1.json")
+    cx, cy = (380 + meta["width"]) / 2, meta["height"] / 2
+    r = run_studio(studio, work, model, [
+        {"set": quick}, {"generate": {}},
+        {"tool": "add site"}, {"click": [cx, cy]}, {"state": "k1.json"},
+        {"undo": {}},
+        {"tool": "lock piece"}, {"click": [wx, wy]}, {"state": "k2.json"},
+        {"tool": "remove site"}, {"click": [390, 10]},
+    ])
+    if r.returncode != 2 or "action 11 (click)" not in r.stderr:
+        fail(f"clicks: exit {r.returncode}, {r.stderr!r}")
+    k1, k2 = load(work, "k1.json"), load(work, "k2.json")
+    if [e["op"] for e in k1["edits"]] != ["add_site"]:
+        fail(f"a click with the add-site tool: {k1['edits']}")
+    if [e["op"] for e in k2["edits"]] != ["lock"]:
+        fail(f"a click on the wire with the lock tool: {k2['edits']}")
+
     # The check sees the wire, not just any picture: without the wire drawn it fails.
     c = subprocess.run([sys.executable, str(HERE / "check_shots.py"), str(work / "no_wire.png"),
                         str(work / "orbit.json")], capture_output=True, text=True)
