@@ -370,7 +370,6 @@ struct Window : ViewportHooks {
           changed = ImGui::InputDouble(key.c_str(), &v, 0.0, 0.0, "%.6g",
                                        ImGuiInputTextFlags_EnterReturnsTrue);
         }
-        if (changed && ImGui::IsItemDeactivatedAfterEdit()) {}
         if (changed) out = std::clamp(v, lo, hi);
       }
     } else if (type == "integer") {
@@ -418,9 +417,8 @@ struct Window : ViewportHooks {
           nlohmann::json a = nlohmann::json::array();
           std::size_t start = 0;
           while (start <= buf.size()) {
-            std::size_t comma = buf.find(',', start);
             // "AZ,EL" views hold a comma: split on ", " only.
-            comma = buf.find(", ", start);
+            const std::size_t comma = buf.find(", ", start);
             std::string part = buf.substr(start, comma == std::string::npos ? std::string::npos
                                                                             : comma - start);
             while (!part.empty() && part.front() == ' ') part.erase(part.begin());

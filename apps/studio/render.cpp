@@ -55,7 +55,13 @@ const char* kFlatVS = R"(#version 330 core
 layout(location = 0) in vec3 pos;
 uniform mat4 vp;
 uniform float point_size;
-void main() { gl_Position = vp * vec4(pos, 1.0); gl_PointSize = point_size; })";
+uniform vec3 eye;
+uniform float lift;  // moved this far toward the camera: sites show over the tube through them
+void main() {
+  vec3 p = pos + normalize(eye - pos) * lift;
+  gl_Position = vp * vec4(p, 1.0);
+  gl_PointSize = point_size;
+})";
 
 const char* kFlatFS = R"(#version 330 core
 uniform vec3 color;
@@ -400,6 +406,8 @@ void Renderer::draw(const Published& state, const CameraMatrices& cam, const Dra
 
   glUseProgram(d.flat_prog);
   d.set_mat(d.flat_prog, "vp", vp);
+  glUniform3f(glGetUniformLocation(d.flat_prog, "eye"), cam.eye.x(), cam.eye.y(), cam.eye.z());
+  glUniform1f(glGetUniformLocation(d.flat_prog, "lift"), 0.0f);
   glUniform1i(glGetUniformLocation(d.flat_prog, "round_points"), 0);
   if (o.feature_lines && d.lines_buf.count > 0) {
     d.set_vec(d.flat_prog, "color", 0.10f, 0.35f, 0.85f);
@@ -418,6 +426,7 @@ void Renderer::draw(const Published& state, const CameraMatrices& cam, const Dra
   glUniform1i(glGetUniformLocation(d.flat_prog, "round_points"), 1);
   if (o.sites && d.sites_buf.count > 0) {
     glUniform1f(glGetUniformLocation(d.flat_prog, "point_size"), 9.0f);
+    glUniform1f(glGetUniformLocation(d.flat_prog, "lift"), static_cast<float>(2.5 * radius));
     d.set_vec(d.flat_prog, "color", 0.15f, 0.75f, 0.30f);
     glBindVertexArray(d.sites_buf.vao);
     glDrawArrays(GL_POINTS, 0, d.sites_buf.count);
