@@ -136,7 +136,11 @@ if os.path.exists(studio_path):
                      ("with_wire", "model and wire")):
         r = st[k]
         print(f"| {label} | {r['median_ms']:.1f} | {r['p90_ms']:.1f} | {r['fps_at_median']:.1f} |")
-    print(f"\nModel and wire against the empty window: {st['ratio_with_wire_to_empty']:.1f}x the frame time.\n")
+    print(f"\nModel and wire against the empty window: {st['ratio_with_wire_to_empty']:.1f}x the frame time.")
+    if "lambda_update_s" in st:
+        print(f"A change of lambda re-runs {', '.join(st['lambda_stages']) or 'nothing'} in "
+              f"{st['lambda_update_s']:.3f} s; the next frame ({st['with_wire']['median_ms']:.0f} ms) shows it.")
+    print()
 
 for f in sorted(os.listdir(out_dir)):
     if not f.endswith("_bench.json"):

@@ -5,7 +5,8 @@ software OpenGL at 1280x800, written as JSON to stdout for scripts/bench_report.
 usage: bench_studio.py STUDIO_BIN MODEL [FRAMES]
 Three orbits of FRAMES frames each, in one run of the app: the empty window (the baseline: what
 ImGui and the window cost), the model while `generate` runs on the worker (the engine at work),
-and the model with its wire after generating. Medians and 90th percentiles in ms.
+and the model with its wire after generating. Medians and 90th percentiles in ms. Then the
+session's time for a change of lambda (re-ranking), after which one frame shows the new wire.
 """
 import json
 import os
@@ -42,12 +43,19 @@ def main():
         working, done = run(studio, model, [{"generate": {"background": True}},
                                             {"orbit": [360, frames]},
                                             {"generate": {}}, {"state": "state.json"},
-                                            {"orbit": [360, frames]}], work)
+                                            {"orbit": [360, frames]},
+                                            {"set": {"lambda": 1.5}}, {"generate": {}},
+                                            {"state": "lambda.json"}], work)
         with open(os.path.join(work, "state.json")) as f:
             state = json.load(f)
+        with open(os.path.join(work, "lambda.json")) as f:
+            lam = json.load(f)
     out = {"model": os.path.basename(model), "window": "1280x800", "empty": summary(empty),
            "while_generating": summary(working), "with_wire": summary(done),
            "candidates": len(state["candidates"])}
+    # A slider change that re-ranks: the session's stages for it, then one frame shows the wire.
+    out["lambda_update_s"] = sum(t["seconds"] for t in lam["timings"])
+    out["lambda_stages"] = [t["stage"] for t in lam["timings"]]
     out["ratio_with_wire_to_empty"] = out["with_wire"]["median_ms"] / out["empty"]["median_ms"]
     print(json.dumps(out, indent=1))
 

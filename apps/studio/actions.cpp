@@ -351,6 +351,11 @@ nlohmann::json Studio::state_json() const {
                    {"smoothness", e.smoothness}};
   }
   s["edits"] = edits;
+  nlohmann::json timings = nlohmann::json::array();
+  if (session_.is_open())
+    for (const StageTiming& t : session_.timings())
+      timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
+  s["timings"] = timings;  // of the last update: the stages it ran
   s["can_undo"] = session_.is_open() && session_.can_undo();
   s["can_redo"] = session_.is_open() && session_.can_redo();
   s["markers"] = {{"tight_spots", markers_.tight_spots.size()},
