@@ -14,12 +14,18 @@
 namespace ws::studio {
 namespace {
 
+// Recent files go to a folder of the test's own, never the user's ~/.config (each case may run in
+// a process of its own under ctest).
+const bool kOwnConfig = [] {
+  setenv("XDG_CONFIG_HOME", test::temp_dir("studio-config").c_str(), 1);
+  return true;
+}();
+
 nlohmann::json quick() { return {{"resolution", 80}, {"M", 4}, {"K", 3}, {"max-sites", 8}}; }
 
 // One studio with Spot generated, for the read-only cases.
 Studio& generated() {
   static Studio* s = [] {
-    setenv("XDG_CONFIG_HOME", test::temp_dir("studio-config").c_str(), 1);
     auto* st = new Studio;
     st->run({{"open", test::bundled_spot().string()}}, nullptr);
     st->run({{"set", quick()}}, nullptr);
