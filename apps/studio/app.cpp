@@ -299,14 +299,21 @@ struct Window : ViewportHooks {
       pressing = false;
       if (press_button != 0) return;
       if (dragging_wire) {
-        if (auto q = surface_at(p, mx, my))
-          submit("drag", [this, q = *q](const Progress&) { studio.drag(q); });
+        drop_wire(p, mx, my);
         dragging_wire = false;
         return;
       }
       if (moved) return;
       click(p, mx, my);
     }
+  }
+
+  // The end of a drag of the wire: through the surface point under the mouse. Returns whether
+  // there was one.
+  bool drop_wire(const Published& p, double mx, double my) {
+    const auto q = surface_at(p, mx, my);
+    if (q) submit("drag", [this, q = *q](const Progress&) { studio.drag(q); });
+    return q.has_value();
   }
 
   void click(const Published& p, double mx, double my) {
@@ -838,6 +845,21 @@ int run_app(const AppOptions& options) {
                                                " at that pixel");
               wait();
               if (auto e = w->worker.last_error()) throw OptionError("click", *e);
+            } else if (key == "drag_wire") {
+              // The drag-wire tool's gesture: press on the wire at [x0, y0], release on the
+              // surface at [x1, y1] (window pixels), picked as the mouse's are.
+              const nlohmann::json& v = a["drag_wire"];
+              if (!v.is_array() || v.size() != 4)
+                throw OptionError("drag_wire", "drag_wire needs window pixels [x0, y0, x1, y1]");
+              w->frame(/*swap=*/false);
+              const auto pub = w->studio.published();
+              if (w->piece_near(*pub, v[0].get<double>(), v[1].get<double>()) < 0)
+                throw OptionError("drag_wire", "no wire at the press");
+              if (!w->drop_wire(*pub, v[2].get<double>(), v[3].get<double>()))
+                throw OptionError("drag_wire", "no surface at the release");
+              glfwSwapBuffers(w->glfw);
+              wait();
+              if (auto e = w->worker.last_error()) throw OptionError("drag_wire", *e);
             } else if (key == "show") {
               // The viewport's overlays, as the View panel's boxes: wire, feature_lines, sites,
               // markers.

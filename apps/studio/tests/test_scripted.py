@@ -126,15 +126,20 @@ def session_test(studio, work, model):
         {"tool": "add site"}, {"click": [cx, cy]}, {"state": "k1.json"},
         {"undo": {}},
         {"tool": "lock piece"}, {"click": [wx, wy]}, {"state": "k2.json"},
+        {"undo": {}},
+        {"drag_wire": [wx, wy, cx, cy]}, {"state": "k3.json"},
         {"tool": "remove site"}, {"click": [390, 10]},
     ])
-    if r.returncode != 2 or "action 11 (click)" not in r.stderr:
+    if r.returncode != 2 or "action 14 (click)" not in r.stderr:
         fail(f"clicks: exit {r.returncode}, {r.stderr!r}")
     k1, k2 = load(work, "k1.json"), load(work, "k2.json")
     if [e["op"] for e in k1["edits"]] != ["add_site"]:
         fail(f"a click with the add-site tool: {k1['edits']}")
     if [e["op"] for e in k2["edits"]] != ["lock"]:
         fail(f"a click on the wire with the lock tool: {k2['edits']}")
+    k3 = load(work, "k3.json")
+    if [e["op"] for e in k3["edits"]] != ["drag"]:
+        fail(f"the wire dragged to the viewport's centre: {k3['edits']}")
 
     # The check sees the wire, not just any picture: without the wire drawn it fails.
     c = subprocess.run([sys.executable, str(HERE / "check_shots.py"), str(work / "no_wire.png"),
