@@ -122,26 +122,6 @@ if os.path.exists(gen_path):
                   f"{g:.2f} s against CGAL's 100 queries {c:.2f} s (whole process, same run): "
                   f"ratio {g / c:.2f} ({'met' if g <= c else 'missed'}).\n")
 
-studio_path = os.path.join(out_dir, "studio.json")
-if os.path.exists(studio_path):
-    st = json.load(open(studio_path))
-    print("## WireSculpt Studio: frame times on software OpenGL\n")
-    print(f"Scripted orbits (`scripts/bench_studio.py`) of {st['empty']['frames']} frames at {st['window']} under")
-    print("Xvfb with Mesa's llvmpipe (`LIBGL_ALWAYS_SOFTWARE=1`), in one run: the empty window (baseline),")
-    print(f"{st['model']} while `generate` runs on the worker thread, and with its wire after. Goal (issue 12):")
-    print("at least 30 frames per second while the engine works.\n")
-    print("| orbit | median ms | 90th percentile ms | frames per second at the median |")
-    print("|---|---|---|---|")
-    for k, label in (("empty", "empty window"), ("while_generating", "model, engine working"),
-                     ("with_wire", "model and wire")):
-        r = st[k]
-        print(f"| {label} | {r['median_ms']:.1f} | {r['p90_ms']:.1f} | {r['fps_at_median']:.1f} |")
-    print(f"\nModel and wire against the empty window: {st['ratio_with_wire_to_empty']:.1f}x the frame time.")
-    if "lambda_update_s" in st:
-        print(f"A change of lambda re-runs {', '.join(st['lambda_stages']) or 'nothing'} in "
-              f"{st['lambda_update_s']:.3f} s; the next frame ({st['with_wire']['median_ms']:.0f} ms) shows it.")
-    print()
-
 for f in sorted(os.listdir(out_dir)):
     if not f.endswith("_bench.json"):
         continue
@@ -168,4 +148,24 @@ for f in sorted(os.listdir(out_dir)):
             v = b.get(k, "")
             cells.append(f"{v:.4g}" if isinstance(v, (int, float)) else str(v))
         print(f"| {name} | {b.get('label', '')} | " + " | ".join(cells) + " |")
+    print()
+
+studio_path = os.path.join(out_dir, "studio.json")
+if os.path.exists(studio_path):
+    st = json.load(open(studio_path))
+    print("## WireSculpt Studio: frame times on software OpenGL\n")
+    print(f"Scripted orbits (`scripts/bench_studio.py`) of {st['empty']['frames']} frames at {st['window']} under")
+    print("Xvfb with Mesa's llvmpipe (`LIBGL_ALWAYS_SOFTWARE=1`), in one run: the empty window (baseline),")
+    print(f"{st['model']} while `generate` runs on the worker thread, and with its wire after. Goal:")
+    print("at least 30 frames per second while the engine works.\n")
+    print("| orbit | median ms | 90th percentile ms | frames per second at the median |")
+    print("|---|---|---|---|")
+    for k, label in (("empty", "empty window"), ("while_generating", "model, engine working"),
+                     ("with_wire", "model and wire")):
+        r = st[k]
+        print(f"| {label} | {r['median_ms']:.1f} | {r['p90_ms']:.1f} | {r['fps_at_median']:.1f} |")
+    print(f"\nModel and wire against the empty window: {st['ratio_with_wire_to_empty']:.1f}x the frame time.")
+    if "lambda_update_s" in st:
+        print(f"A change of lambda re-runs {', '.join(st['lambda_stages']) or 'nothing'} in "
+              f"{st['lambda_update_s']:.3f} s; the next frame ({st['with_wire']['median_ms']:.0f} ms) shows it.")
     print()
