@@ -1,5 +1,5 @@
 # What a user types. Every target installs missing Debian packages first (scripts/install-deps.sh).
-.PHONY: all deps build test demo bench asan fuzz format clean maya-module
+.PHONY: all deps build test demo bench asan fuzz format clean maya-module blender-addon
 
 JOBS ?= $(shell nproc)
 FUZZ_SECONDS ?= 30
@@ -22,6 +22,12 @@ test: build
 maya-module: build
 	@/usr/bin/python3 maya/make_module.py --binary build/bin/wiresculpt \
 		--out build/wiresculpt-maya.zip $(if $(MAYA_WITH_BINARY),--with-binary)
+
+# The Blender add-on (docs/blender.md): build/wiresculpt-blender.zip, staged in build/blender-addon/.
+# BLENDER_WITH_BINARY=1 copies build/bin/wiresculpt into the add-on, where it is found.
+blender-addon: build
+	@/usr/bin/python3 blender/make_addon.py --binary build/bin/wiresculpt \
+		--out build/wiresculpt-blender.zip $(if $(BLENDER_WITH_BINARY),--with-binary)
 
 demo: build
 	@./scripts/demo.sh

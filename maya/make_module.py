@@ -19,29 +19,19 @@ clients/python/wiresculpt_engine.py, copied unchanged. Standard library only.
 """
 
 import argparse
-import json
 import math
 import os
 import shutil
-import stat
 import struct
 import sys
-import zipfile
 import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-CLIENT = os.path.join(ROOT, "clients", "python", "wiresculpt_engine.py")
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from frontend_package import CLIENT, parameter_table, table_json, write_zip  # noqa: E402
+
 MODULE = "WireSculpt"
-# Zip entries get this fixed time, so that the same sources make the same zip.
-ZIP_TIME = (2024, 1, 1, 0, 0, 0)
-
-
-def parameter_table(binary):
-    sys.path.insert(0, os.path.dirname(CLIENT))
-    import wiresculpt_engine
-    with wiresculpt_engine.Engine(binary) as engine:
-        return engine.call("params", timeout=60)
 
 
 def module_file(path):
@@ -84,7 +74,7 @@ def stage(out_dir, binary, with_binary):
     with open(CLIENT, "rb") as f:
         put("scripts/wiresculpt_engine.py", f.read())
     table = parameter_table(binary)
-    put("scripts/wsmaya/params_table.json", json.dumps(table, indent=1, sort_keys=True) + "\n")
+    put("scripts/wsmaya/params_table.json", table_json(table))
     put("icons/wiresculpt.png", icon_png(32))
     with open(os.path.join(HERE, "bin", "README.txt"), "rb") as f:
         put("bin/README.txt", f.read())
@@ -97,18 +87,6 @@ def stage(out_dir, binary, with_binary):
             with open(src, "rb") as f:
                 put(rel, f.read())
     return sorted(files.items(), key=lambda kv: kv[1])
-
-
-def write_zip(entries, zip_path):
-    os.makedirs(os.path.dirname(os.path.abspath(zip_path)), exist_ok=True)
-    with zipfile.ZipFile(zip_path, "w", zipfile.ZIP_DEFLATED) as z:
-        for path, name in entries:
-            info = zipfile.ZipInfo(name, ZIP_TIME)
-            mode = stat.S_IMODE(os.stat(path).st_mode)
-            info.external_attr = (stat.S_IFREG | mode) << 16
-            info.compress_type = zipfile.ZIP_DEFLATED
-            with open(path, "rb") as f:
-                z.writestr(info, f.read())
 
 
 def icon_png(size):

@@ -17,6 +17,7 @@ PACKAGES=(
   poppler-utils                       # pdftotext: the test that the templates' text is searchable
   locales                             # localedef's charmaps: the test of numbers under a comma locale
   python3 time                        # make bench: timing whole processes and writing the report
+  blender                             # the Blender add-on's tests run inside Blender (3.4)
 )
 
 missing=()

@@ -40,6 +40,17 @@ if(WS_SYSTEM_PYTHON)
     set_tests_properties(Maya.${name} PROPERTIES
       ENVIRONMENT "WIRESCULPT_BIN=$<TARGET_FILE:wiresculpt_cli>" TIMEOUT 900)
   endforeach()
+  # The Blender add-on inside Blender (docs/blender.md): the zip built, installed into a temporary
+  # user folder and driven by addon_test.py; skipped (77) where Blender is not installed.
+  add_test(NAME Blender.Addon
+           COMMAND ${WS_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_blender.py
+                   --engine $<TARGET_FILE:wiresculpt_cli> addon_test.py)
+  set_tests_properties(Blender.Addon PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  add_test(NAME Blender.Package
+           COMMAND ${WS_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/blender/test_package.py)
+  set_tests_properties(Blender.Package PROPERTIES
+    ENVIRONMENT "WIRESCULPT_BIN=$<TARGET_FILE:wiresculpt_cli>" TIMEOUT 300)
 else()
   message(WARNING "no /usr/bin/python3: the Python tests are not run (scripts/install-deps.sh)")
 endif()

@@ -41,6 +41,7 @@ Fabrication fabricate_wire(const ClosedBSpline& model_units, const FabricateOpti
   progress.report("scale", 0.0);
   const ScaledWire scaled = scale_to_size(model_units, options.size);
   f.scale = scaled.scale;
+  f.translation_mm = scaled.translation;
   f.wire_mm = scaled.spline_mm;
   progress.check_cancel();
 

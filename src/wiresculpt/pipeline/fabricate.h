@@ -37,6 +37,7 @@ struct FabricateOptions {
 
 struct Fabrication {
   double scale = 1.0;                  // mm per model unit
+  Vec3 translation_mm = Vec3::Zero();  // wire_mm = scale * model + translation_mm (before relaxing)
   ClosedBSpline wire_mm;               // the wire at size (relaxed when asked)
   bool relaxed = false;                // relax_bends was asked
   RelaxResult relax;                   // when relaxed

@@ -169,7 +169,8 @@ nlohmann::json report_json(const Fabrication& f, const FabricateOptions& options
   r["size"] = {{"kind", kind},
                {"mm", options.size.mm},
                {"extent_mm", json_vec(f.size_mm)},
-               {"mm_per_model_unit", f.scale}};
+               {"mm_per_model_unit", f.scale},
+               {"translation_mm", json_vec(f.translation_mm)}};
   r["wire"] = {{"diameter_mm", options.wire_mm}, {"min_bend_radius_mm", options.min_bend_radius()}};
   if (params.gauge) r["wire"]["awg"] = *params.gauge;
   r["wire_length_mm"] = f.wire_length_mm;

@@ -1,0 +1,40 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""What the front ends' packagers share (maya/make_module.py, blender/make_addon.py): the engine's
+parameter table asked of the built binary, the one Python engine client, and a zip whose bytes
+depend only on its files. Standard library only."""
+
+import json
+import os
+import stat
+import sys
+import zipfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CLIENT = os.path.join(ROOT, "clients", "python", "wiresculpt_engine.py")
+# Zip entries get this fixed time, so that the same sources make the same zip.
+ZIP_TIME = (2024, 1, 1, 0, 0, 0)
+
+
+def parameter_table(binary):
+    """The engine's `params` answer (every option with its default, range, group and help)."""
+    sys.path.insert(0, os.path.dirname(CLIENT))
+    import wiresculpt_engine
+    with wiresculpt_engine.Engine(binary) as engine:
+        return engine.call("params", timeout=60)
+
+
+def table_json(table):
+    return json.dumps(table, indent=1, sort_keys=True) + "\n"
+
+
+def write_zip(entries, zip_path):
+    """Writes [(file path, archive name), ...] into zip_path, keeping each file's mode."""
+    os.makedirs(os.path.dirname(os.path.abspath(zip_path)), exist_ok=True)
+    with zipfile.ZipFile(zip_path, "w", zipfile.ZIP_DEFLATED) as z:
+        for path, name in entries:
+            info = zipfile.ZipInfo(name, ZIP_TIME)
+            mode = stat.S_IMODE(os.stat(path).st_mode)
+            info.external_attr = (stat.S_IFREG | mode) << 16
+            info.compress_type = zipfile.ZIP_DEFLATED
+            with open(path, "rb") as f:
+                z.writestr(info, f.read())
