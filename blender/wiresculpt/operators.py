@@ -5,6 +5,7 @@ Each maps to one or a few engine requests (docs/protocol.md); no geometry is com
 reading Blender's mesh and curves and converting a viewing direction to the engine's angles.
 """
 
+import array
 import hashlib
 import json
 import os
@@ -53,23 +54,27 @@ def _error_text(e):
 
 def mesh_of(context, obj):
     """The object's mesh as evaluated (modifiers applied) in world coordinates: {"vertices",
-    "triangles"} as flat lists, and a fingerprint of both."""
-    import numpy as np
+    "triangles"} as flat lists, and a fingerprint of both. (Debian's Blender has no numpy: the
+    arrays are the standard library's.)"""
     depsgraph = context.evaluated_depsgraph_get()
     evaluated = obj.evaluated_get(depsgraph)
     mesh = evaluated.to_mesh()
     try:
         mesh.calc_loop_triangles()
-        co = np.empty(len(mesh.vertices) * 3, dtype=np.float64)
+        co = array.array("f", bytes(4 * 3 * len(mesh.vertices)))
         mesh.vertices.foreach_get("co", co)
-        tris = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int64)
+        tris = array.array("i", bytes(4 * 3 * len(mesh.loop_triangles)))
         mesh.loop_triangles.foreach_get("vertices", tris)
     finally:
         evaluated.to_mesh_clear()
-    m = np.array(evaluated.matrix_world, dtype=np.float64)
-    co = co.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3]
-    digest = hashlib.sha1(co.tobytes() + tris.tobytes()).hexdigest()
-    return {"vertices": co.ravel().tolist(), "triangles": tris.tolist()}, digest
+    m = [list(row) for row in evaluated.matrix_world]
+    xs, ys, zs = co[0::3], co[1::3], co[2::3]
+    world = [None] * len(co)
+    for i in range(3):
+        a, b, c, d = m[i]
+        world[i::3] = [a * x + b * y + c * z + d for x, y, z in zip(xs, ys, zs)]
+    digest = hashlib.sha1(array.array("d", world).tobytes() + tris.tobytes()).hexdigest()
+    return {"vertices": world, "triangles": tris.tolist()}, digest
 
 
 def _fingerprint(digest, name, opts):

@@ -41,6 +41,8 @@ BLENDER_DEFAULTS = {"up": "z"}
 SIZE_KEY, SIZE_DEFAULT_MM, SIZE_INSTEAD = "size-mm", 200.0, "height-mm"
 THICKNESS_KEY, THICKNESS_DEFAULT_MM, THICKNESS_INSTEAD = "wire-mm", 1.628, "gauge"
 ALIASES = {SIZE_KEY: "size_mm", THICKNESS_KEY: "thickness_mm"}
+# The values an optional key's field shows before it is switched on (the engine's fallbacks).
+OPTIONAL_DEFAULTS = {SIZE_INSTEAD: SIZE_DEFAULT_MM, THICKNESS_INSTEAD: 14}
 
 GROUP_TITLES = {"model": "Model", "features": "Feature lines", "landmarks": "Landmark sites",
                 "attraction": "Feature attraction", "repulsion": "Path repulsion",
@@ -158,6 +160,8 @@ class Param:
         """The property's default (for an optional key without one: its low limit, or 0)."""
         if self.default is not None:
             return self.default
+        if self.key in OPTIONAL_DEFAULTS:
+            return OPTIONAL_DEFAULTS[self.key]
         lo, _ = self.limits()
         if self.type == "integer":
             return 0 if lo is None or lo <= 0 else int(lo)
