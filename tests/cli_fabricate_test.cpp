@@ -131,6 +131,24 @@ TEST(CliFabricate, PackIsCompleteAndTheBendListRebuildsTheWire) {
   EXPECT_NEAR(rep["wire"]["diameter_mm"].get<double>(), 1.291, 0.001);  // AWG 16
   const Vec3 extent = vec(rep["size"]["extent_mm"]);
   EXPECT_NEAR(extent.maxCoeff(), 150.0, 1e-6);
+  // The report's scale and translation take the candidate (model units) to the pack's wire (mm):
+  // wire.obj's first vertices are the wire's control points.
+  const nlohmann::json cands = nlohmann::json::parse(slurp(generated_dir() / "candidates.json"));
+  const nlohmann::json& cps = cands["candidates"][0]["spline"]["control_points"];
+  const double scale = rep["size"]["mm_per_model_unit"].get<double>();
+  const Vec3 translation = vec(rep["size"]["translation_mm"]);
+  std::istringstream obj(slurp(pack / "wire.obj"));
+  std::string line;
+  size_t checked = 0;
+  while (checked < cps.size() && std::getline(obj, line)) {
+    if (line.rfind("v ", 0) != 0) continue;
+    std::istringstream v(line.substr(2));
+    Vec3 p;
+    v >> p.x() >> p.y() >> p.z();
+    EXPECT_LT((scale * vec(cps[checked]) + translation - p).norm(), 1e-4) << line;
+    ++checked;
+  }
+  EXPECT_EQ(checked, cps.size());
 
   // Replay bends.csv from the start frame alone.
   const std::vector<Row> rows = read_bends_csv(pack / "bends.csv");

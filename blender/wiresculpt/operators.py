@@ -191,6 +191,8 @@ class _JobOperator:
 
     _runner = None
     _timer = None
+    wait: BoolProperty(name="Wait", default=False, options={"HIDDEN", "SKIP_SAVE"},
+                       description="Run to the end before returning (as in the background)")
 
     def start_job(self, context, job, what):
         settings = context.scene.wiresculpt
@@ -204,7 +206,7 @@ class _JobOperator:
             return {"CANCELLED"}
         settings.status = "%s..." % what
         settings.progress = 0.0
-        if bpy.app.background or context.window is None:
+        if self.wait or bpy.app.background or context.window is None:
             lk.busy = True
             try:
                 value = wslink.run_blocking(engine, job)

@@ -1,0 +1,118 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The pictures of docs/blender.md, made in Blender with the add-on (scripts/doc-images.sh runs it):
+a Workbench render of Spot and its best wire (docs/images/blender_render.png) and a screenshot of
+the window with the WireSculpt panel (docs/images/blender_panel.png).
+
+Blender runs with a window (under xvfb-run where there is no display):
+  BLENDER_USER_SCRIPTS=... blender --factory-startup -P blender/doc_images.py -- \\
+      --zip build/wiresculpt-blender.zip --engine build/bin/wiresculpt --out docs/images
+The steps run from a timer, so that the window is drawn between them.
+"""
+
+import math
+import os
+import sys
+
+import bpy
+
+
+def _args():
+    argv = sys.argv[sys.argv.index("--") + 1:]
+    return {f.lstrip("-"): v for f, v in zip(argv[::2], argv[1::2])}
+
+
+ARGS = _args()
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+OUT = os.path.abspath(ARGS.get("out", os.path.join(ROOT, "docs", "images")))
+
+
+def setup():
+    bpy.ops.preferences.addon_install(filepath=ARGS["zip"], overwrite=True)
+    bpy.ops.preferences.addon_enable(module="wiresculpt")
+    bpy.context.preferences.addons["wiresculpt"].preferences.binary = ARGS["engine"]
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    bpy.ops.wm.obj_import(filepath=os.path.join(ROOT, "data", "models", "spot.obj"))
+    spot = bpy.context.selected_objects[0]
+    bpy.context.view_layer.objects.active = spot
+    spot.data.polygons.foreach_set("use_smooth", [True] * len(spot.data.polygons))
+    spot.data.update()
+    mat = bpy.data.materials.new("Spot")
+    mat.diffuse_color = (0.86, 0.86, 0.84, 1.0)
+    spot.data.materials.append(mat)
+    # A camera three quarters from the front right, a little above.
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    bpy.context.scene.collection.objects.link(cam)
+    cam.location = (3.1, -3.3, 1.9)
+    direction = -cam.location.copy()
+    direction.z += 0.15
+    cam.rotation_euler = direction.to_track_quat("-Z", "Y").to_euler()
+    cam.data.lens = 60
+    bpy.context.scene.camera = cam
+    s = bpy.context.scene.wiresculpt
+    bpy.ops.wiresculpt.use_view(source="CAMERA")
+    s.resolution = 100
+    assert bpy.ops.wiresculpt.generate(wait=True) == {"FINISHED"}, s.status
+
+
+def render():
+    scene = bpy.context.scene
+    scene.render.engine = "BLENDER_WORKBENCH"
+    shading = scene.display.shading
+    shading.light = "STUDIO"
+    shading.color_type = "MATERIAL"
+    shading.show_cavity = True
+    shading.show_shadows = True
+    scene.display.shadow_focus = 0.6
+    scene.render.resolution_x, scene.render.resolution_y = 900, 700
+    scene.render.resolution_percentage = 100
+    scene.render.film_transparent = False
+    scene.render.image_settings.file_format = "PNG"
+    scene.render.filepath = os.path.join(OUT, "blender_render.png")
+    scene.wiresculpt.candidate = 1
+    bpy.ops.render.render(write_still=True)
+
+
+def arrange_window():
+    """The 3D view looks through the camera, with the sidebar on the WireSculpt tab."""
+    for area in bpy.context.window.screen.areas:
+        if area.type == "VIEW_3D":
+            space = area.spaces.active
+            space.show_region_ui = True
+            space.shading.type = "SOLID"
+            space.shading.color_type = "MATERIAL"
+            space.region_3d.view_perspective = "CAMERA"
+            for region in area.regions:
+                if region.type == "UI":
+                    try:
+                        region.active_panel_category = "WireSculpt"
+                    except (AttributeError, TypeError):
+                        pass
+            area.tag_redraw()
+
+
+def screenshot():
+    path = os.path.join(OUT, "blender_panel.png")
+    window = bpy.context.window_manager.windows[0]
+    with bpy.context.temp_override(window=window, screen=window.screen):
+        bpy.ops.screen.screenshot(filepath=path)
+
+
+bpy.context.preferences.view.show_splash = False
+STEPS = [setup, render, arrange_window, None, None, screenshot]
+
+
+def tick():
+    step = STEPS.pop(0)
+    if step is not None:
+        step()
+    if STEPS:
+        return 1.0
+    bpy.context.preferences.addons["wiresculpt"]  # keep the add-on until the end
+    import wiresculpt
+    wiresculpt.link.shutdown()
+    bpy.ops.wm.quit_blender()
+    return None
+
+
+bpy.app.timers.register(tick, first_interval=1.0)
