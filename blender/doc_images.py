@@ -4,7 +4,7 @@ a Workbench render of Spot and its best wire (docs/images/blender_render.png) an
 the window with the WireSculpt panel (docs/images/blender_panel.png).
 
 Blender runs with a window (under xvfb-run where there is no display):
-  BLENDER_USER_SCRIPTS=... blender --factory-startup -P blender/doc_images.py -- \\
+  BLENDER_USER_SCRIPTS=... blender --factory-startup --enable-event-simulate -P blender/doc_images.py -- \\
       --zip build/wiresculpt-blender.zip --engine build/bin/wiresculpt --out docs/images
 The steps run from a timer, so that the window is drawn between them.
 """
@@ -40,19 +40,25 @@ def setup():
     mat = bpy.data.materials.new("Spot")
     mat.diffuse_color = (0.86, 0.86, 0.84, 1.0)
     spot.data.materials.append(mat)
-    # A camera three quarters from the front right, a little above.
+    # A camera three quarters from the front right (Spot looks toward +Y), a little above.
     cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     bpy.context.scene.collection.objects.link(cam)
-    cam.location = (3.1, -3.3, 1.9)
+    cam.location = (3.4, 3.1, 1.5)
     direction = -cam.location.copy()
     direction.z += 0.15
     cam.rotation_euler = direction.to_track_quat("-Z", "Y").to_euler()
     cam.data.lens = 60
     bpy.context.scene.camera = cam
     s = bpy.context.scene.wiresculpt
-    bpy.ops.wiresculpt.use_view(source="CAMERA")
+    s.view.clear()
+    s.view.add().text = "right"  # Spot's side, as in docs/features.md
     s.resolution = 100
     assert bpy.ops.wiresculpt.generate(wait=True) == {"FINISHED"}, s.status
+    # A thicker wire than the default 1.6 mm at 200 mm, so that it reads in a small picture.
+    s.thickness_mm = 4.0
+    pack = os.path.join(bpy.app.tempdir, "wiresculpt_pack")
+    assert bpy.ops.wiresculpt.fabricate(directory=pack, wait=True) == {"FINISHED"}, s.status
+    s.show_markers = False
 
 
 def render():
@@ -74,7 +80,16 @@ def render():
 
 
 def arrange_window():
-    """The 3D view looks through the camera, with the sidebar on the WireSculpt tab."""
+    """The 3D view looks through the camera, with the sidebar on the WireSculpt tab (the only tab
+    left: Blender 3.4 cannot switch tabs from Python)."""
+    for cls in list(bpy.types.Panel.__subclasses__()):
+        if getattr(cls, "bl_space_type", "") == "VIEW_3D" and \
+                getattr(cls, "bl_region_type", "") == "UI" and \
+                getattr(cls, "bl_category", "") in ("Item", "Tool", "View"):
+            try:
+                bpy.utils.unregister_class(cls)
+            except RuntimeError:
+                pass
     for area in bpy.context.window.screen.areas:
         if area.type == "VIEW_3D":
             space = area.spaces.active
@@ -82,13 +97,22 @@ def arrange_window():
             space.shading.type = "SOLID"
             space.shading.color_type = "MATERIAL"
             space.region_3d.view_perspective = "CAMERA"
-            for region in area.regions:
-                if region.type == "UI":
-                    try:
-                        region.active_panel_category = "WireSculpt"
-                    except (AttributeError, TypeError):
-                        pass
             area.tag_redraw()
+
+
+def click_tab():
+    """Clicks the sidebar's second tab, WireSculpt (Blender 3.4 has no Python way to switch tabs;
+    Blender runs with --enable-event-simulate)."""
+    window = bpy.context.window_manager.windows[0]
+    for area in window.screen.areas:
+        if area.type == "VIEW_3D":
+            ui = next(r for r in area.regions if r.type == "UI")
+            x = ui.x + ui.width - 8
+            y = ui.y + ui.height - 90
+            window.event_simulate("MOUSEMOVE", "NOTHING", x=x, y=y)
+            window.event_simulate("LEFTMOUSE", "PRESS", x=x, y=y)
+            window.event_simulate("LEFTMOUSE", "RELEASE", x=x, y=y)
+            window.event_simulate("MOUSEMOVE", "NOTHING", x=10, y=10)
 
 
 def screenshot():
@@ -99,7 +123,7 @@ def screenshot():
 
 
 bpy.context.preferences.view.show_splash = False
-STEPS = [setup, render, arrange_window, None, None, screenshot]
+STEPS = [setup, render, arrange_window, None, click_tab, None, screenshot]
 
 
 def tick():

@@ -45,11 +45,11 @@ class WIRESCULPT_UL_candidates(bpy.types.UIList):
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
         row = layout.row(align=True)
         row.label(text="%d%s" % (item.rank, "*" if item.edited else ""))
-        row.label(text="E %.3f" % item.energy)
+        row.label(text="%.3g" % item.energy)
         unit = context.scene.unit_settings
         row.label(text=bpy.utils.units.to_string(
             unit.system, "LENGTH", item.length * unit.scale_length, precision=3)
-            if unit.system != "NONE" else "%.3f" % item.length)
+            if unit.system != "NONE" else "%.3g" % item.length)
         row.label(text="%.0f%%" % (100 * item.coverage))
 
 

@@ -332,7 +332,7 @@ def move_a_point_in_edit_mode_and_fabricate():
     n = len(points)
     i = n // 3
     old = [Vector(points[(i + k) % n].co[:3]) for k in (-1, 0, 1)]
-    before_on_curve = (old[0] + 4 * old[1] + old[2]) / 6
+    wire_before = bspline_samples([list(p.co[:3]) for p in points], 16)
     shift = Vector((0.0, 0.0, 0.15))  # scene units (Spot is about 2 long)
     points[i].co = tuple(old[1] + shift) + (1.0,)
     # The curve passes through the B-spline's point of the moved control point: (P- + 4P + P+)/6.
@@ -368,7 +368,7 @@ def move_a_point_in_edit_mode_and_fabricate():
     assert len(polyline) > 100
     tol = 1.0 / scale  # 1 mm of the sculpture, about 0.5 mm polyline spacing + the curve's bend
     assert distance_to(polyline, moved_on_curve) < tol, distance_to(polyline, moved_on_curve)
-    assert distance_to(polyline, before_on_curve) > 0.05, "the pack has the wire before the move"
+    assert distance_to(wire_before, moved_on_curve) > 3 * tol, "the move was too small to tell"
     for m in markers:  # markers sit on the wire
         assert distance_to(polyline, m.location) < 3 * tol, m.name
 
