@@ -112,6 +112,13 @@ def click_tab():
             window.event_simulate("MOUSEMOVE", "NOTHING", x=x, y=y)
             window.event_simulate("LEFTMOUSE", "PRESS", x=x, y=y)
             window.event_simulate("LEFTMOUSE", "RELEASE", x=x, y=y)
+            # widen the sidebar: drag its left edge
+            ex, ey = ui.x + 1, ui.y + ui.height // 2
+            window.event_simulate("MOUSEMOVE", "NOTHING", x=ex, y=ey)
+            window.event_simulate("LEFTMOUSE", "PRESS", x=ex, y=ey)
+            for step in range(1, 11):
+                window.event_simulate("MOUSEMOVE", "NOTHING", x=ex - 14 * step, y=ey)
+            window.event_simulate("LEFTMOUSE", "RELEASE", x=ex - 140, y=ey)
             window.event_simulate("MOUSEMOVE", "NOTHING", x=10, y=10)
 
 

@@ -62,3 +62,14 @@ cp "$TMP/pack150/wire.svg" docs/images/fabricate_wire.svg
 "$BIN" fabricate "$TMP/overview_default" -o "$TMP/pack400" --size-mm 400 -q --progress none
 cp "$TMP/pack400/template_side.svg" docs/images/fabricate_template_tiled.svg
 echo docs/images/fabricate_template_front.svg docs/images/fabricate_wire.svg docs/images/fabricate_template_tiled.svg
+
+# Blender (docs/blender.md): a Workbench render and a screenshot of the panel, made in Blender with
+# the add-on, with a window under Xvfb (xvfb-run, Debian's xvfb) when there is no display.
+if command -v blender >/dev/null; then
+  python3 blender/make_addon.py --binary "$BIN" --out "$TMP/wiresculpt-blender.zip" >/dev/null
+  XVFB=(); if [ -z "${DISPLAY:-}" ]; then XVFB=(xvfb-run -a -s "-screen 0 1300x2100x24"); fi
+  BLENDER_USER_SCRIPTS="$TMP/bl_scripts" BLENDER_USER_CONFIG="$TMP/bl_config" \
+    "${XVFB[@]}" blender --factory-startup --enable-event-simulate -P blender/doc_images.py -- \
+    --zip "$TMP/wiresculpt-blender.zip" --engine "$PWD/$BIN" --out docs/images >/dev/null
+  echo docs/images/blender_render.png docs/images/blender_panel.png
+fi

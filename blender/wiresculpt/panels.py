@@ -43,14 +43,27 @@ class WIRESCULPT_UL_candidates(bpy.types.UIList):
     """The candidates: rank, E, length, coverage."""
 
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
-        row = layout.row(align=True)
-        row.label(text="%d%s" % (item.rank, "*" if item.edited else ""))
-        row.label(text="%.3g" % item.energy)
-        unit = context.scene.unit_settings
-        row.label(text=bpy.utils.units.to_string(
-            unit.system, "LENGTH", item.length * unit.scale_length, precision=3)
-            if unit.system != "NONE" else "%.3g" % item.length)
-        row.label(text="%.0f%%" % (100 * item.coverage))
+        _candidate_columns(layout, (
+            "%d%s" % (item.rank, "*" if item.edited else ""), "%.3g" % item.energy,
+            _length_text(context, item.length), "%.0f%%" % (100 * item.coverage)))
+
+
+def _candidate_columns(layout, texts):
+    row = layout.split(factor=0.14)
+    row.label(text=texts[0])
+    row = row.split(factor=0.33)
+    row.label(text=texts[1])
+    row = row.split(factor=0.6)
+    row.label(text=texts[2])
+    row.label(text=texts[3])
+
+
+def _length_text(context, length):
+    unit = context.scene.unit_settings
+    if unit.system == "NONE":
+        return "%.3g" % length
+    return bpy.utils.units.to_string(unit.system, "LENGTH", length * unit.scale_length,
+                                     precision=3)
 
 
 def _draw_param(layout, settings, p):
@@ -69,11 +82,11 @@ def _draw_param(layout, settings, p):
             box.label(text="+ adds the 3D cursor", icon="INFO")
         return
     if p.optional:
-        row = layout.row(align=True)
+        row = layout.row(align=True, heading=p.label)
         row.prop(settings, p.use_name, text="")
         sub = row.row(align=True)
         sub.active = getattr(settings, p.use_name)
-        sub.prop(settings, p.name)
+        sub.prop(settings, p.name, text="")
         return
     layout.prop(settings, p.name)
 
@@ -129,9 +142,9 @@ class VIEW3D_PT_wiresculpt_view(_Base, bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         settings = context.scene.wiresculpt
-        row = layout.row(align=True)
-        row.operator("wiresculpt.use_view", icon="VIEW_CAMERA").add = False
-        row.operator("wiresculpt.use_view", text="Add", icon="ADD").add = True
+        col = layout.column(align=True)
+        col.operator("wiresculpt.use_view", icon="VIEW_CAMERA").add = False
+        col.operator("wiresculpt.use_view", text="Add This View", icon="ADD").add = True
         p = props.table().param("view")
         row = layout.row()
         row.template_list("WIRESCULPT_UL_items", "view", settings, "view", settings,
@@ -175,9 +188,7 @@ class VIEW3D_PT_wiresculpt_candidates(_Base, bpy.types.Panel):
             layout.label(text="Generate to see candidates")
             return
         layout.prop(settings, "candidate", slider=True)
-        row = layout.row(align=True)
-        for text in ("rank", "E", "length", "coverage"):
-            row.label(text=text)
+        _candidate_columns(layout.row(), ("rank", "E", "length", "cover"))
         layout.template_list("WIRESCULPT_UL_candidates", "", settings, "candidates_list",
                              settings, "candidate_index", rows=3)
 
@@ -200,7 +211,7 @@ class VIEW3D_PT_wiresculpt_edit(_Base, bpy.types.Panel):
         if state is not None:
             layout.label(text="candidate %d, %d edit%s" % (
                 state["rank"], len(state["edits"]), "" if len(state["edits"]) == 1 else "s"))
-        layout.label(text="Points need the 3D cursor on the surface", icon="INFO")
+        layout.label(text="Put the 3D cursor on the surface", icon="INFO")
 
 
 class VIEW3D_PT_wiresculpt_fabricate(_Base, bpy.types.Panel):
@@ -224,14 +235,15 @@ class VIEW3D_PT_wiresculpt_fabricate(_Base, bpy.types.Panel):
             box = layout.box()
             box.use_property_split = False
             box.label(text="Pack: %s" % settings.pack_dir, icon="FILE_FOLDER")
-            grid = box.grid_flow(columns=2, align=True)
+            col = box.column(align=True)
             for label, text in (("Cut length", "%.0f mm" % settings.cut_length_mm),
                                 ("Bends", str(settings.bend_count)),
                                 ("Tight spots", str(settings.tight_spot_count)),
                                 ("Contacts", str(settings.contact_count)),
                                 ("Smallest bend", "%.1f mm" % settings.smallest_bend_mm)):
-                grid.label(text=label)
-                grid.label(text=text)
+                row = col.split(factor=0.6)
+                row.label(text=label)
+                row.label(text=text)
             box.prop(settings, "show_markers")
 
 

@@ -114,6 +114,8 @@ class Param:
     def label(self):
         """The control's label: the key, with words spaced and the first capitalised unless it is
         a symbol of the method (a, a-star, K, M, lambda)."""
+        if self.key == THICKNESS_KEY:
+            return "Thickness mm"
         words = self.key.split("-")
         if len(words[0]) == 1 or self.key in ("lambda", "sigma"):
             return self.key
