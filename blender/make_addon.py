@@ -8,6 +8,7 @@ Install from Disk in 4.2 and later):
     wiresculpt/__init__.py ...      the add-on's modules (blender/wiresculpt/*.py)
     wiresculpt/blender_manifest.toml   the extension manifest (Blender 4.2+)
     wiresculpt/wiresculpt_engine.py the engine client, clients/python/wiresculpt_engine.py unchanged
+    wiresculpt/wiresculpt_frontend.py  clients/python/wiresculpt_frontend.py unchanged (limits, views)
     wiresculpt/params_table.json    the engine's parameter table, for the properties at enable time
     wiresculpt/LICENSE, wiresculpt/docs/blender.md
     wiresculpt/wiresculpt           with --with-binary: the engine given by --binary
@@ -23,7 +24,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from frontend_package import CLIENT, parameter_table, table_json, write_zip  # noqa: E402
+from frontend_package import CLIENT, FRONTEND, parameter_table, table_json, write_zip  # noqa: E402
 
 PACKAGE = "wiresculpt"
 SOURCE = os.path.join(HERE, PACKAGE)
@@ -51,7 +52,8 @@ def stage(out_dir, binary, with_binary):
     for name in sorted(os.listdir(SOURCE)):
         if name.endswith((".py", ".toml")):
             copy(os.path.join(SOURCE, name), name)
-    copy(CLIENT, "wiresculpt_engine.py")
+    for shared in (CLIENT, FRONTEND):
+        copy(shared, os.path.basename(shared))
     put("params_table.json", table_json(parameter_table(binary)))
     copy(os.path.join(ROOT, "LICENSE"), "LICENSE")
     copy(os.path.join(ROOT, "docs", "blender.md"), "docs/blender.md")

@@ -29,7 +29,7 @@ import zlib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from frontend_package import CLIENT, parameter_table, table_json, write_zip  # noqa: E402
+from frontend_package import CLIENT, FRONTEND, parameter_table, table_json, write_zip  # noqa: E402
 
 MODULE = "WireSculpt"
 
@@ -71,8 +71,9 @@ def stage(out_dir, binary, with_binary):
                     src = os.path.join(dirpath, name)
                     with open(src, "rb") as f:
                         put(os.path.relpath(src, HERE).replace(os.sep, "/"), f.read())
-    with open(CLIENT, "rb") as f:
-        put("scripts/wiresculpt_engine.py", f.read())
+    for shared in (CLIENT, FRONTEND):
+        with open(shared, "rb") as f:
+            put("scripts/" + os.path.basename(shared), f.read())
     table = parameter_table(binary)
     put("scripts/wsmaya/params_table.json", table_json(table))
     put("icons/wiresculpt.png", icon_png(32))

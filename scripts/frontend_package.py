@@ -11,6 +11,8 @@ import zipfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CLIENT = os.path.join(ROOT, "clients", "python", "wiresculpt_engine.py")
+# Beside the client in both front ends: the table's limits and the views (wiresculpt_frontend.py).
+FRONTEND = os.path.join(ROOT, "clients", "python", "wiresculpt_frontend.py")
 # Zip entries get this fixed time, so that the same sources make the same zip.
 ZIP_TIME = (2024, 1, 1, 0, 0, 0)
 

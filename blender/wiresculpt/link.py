@@ -15,15 +15,7 @@ stays live, and cancels it on Esc.
 
 import os
 
-try:  # the add-on as built: the client is packaged beside this file
-    from . import wiresculpt_engine as client
-except ImportError:  # the add-on run from a checkout: the one client in clients/python
-    import importlib.util
-    _path = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
-        os.path.abspath(__file__)))), "clients", "python", "wiresculpt_engine.py")
-    _spec = importlib.util.spec_from_file_location("wiresculpt_engine", _path)
-    client = importlib.util.module_from_spec(_spec)
-    _spec.loader.exec_module(client)
+from .shared import client
 
 Engine, EngineError, EngineNotFound = client.Engine, client.EngineError, client.EngineNotFound
 

@@ -20,17 +20,12 @@ default.
 
 import json
 import keyword
-import math
 import os
+
+from .shared import frontend
 
 __all__ = ["Param", "ParamTable", "identifier", "load_table", "table_path", "SIZE_KEY",
            "THICKNESS_KEY", "BLENDER_DEFAULTS"]
-
-INT32_MAX = 2 ** 31 - 1
-INT32_MIN = -(2 ** 31)
-# An open bound is moved inward by this fraction of its size (at least this much), so that
-# Blender's inclusive limits refuse the bound itself as the engine does.
-OPEN_BOUND_STEP = 1e-6
 
 # Where Blender's defaults differ from the command line's: Blender's up axis is Z.
 BLENDER_DEFAULTS = {"up": "z"}
@@ -77,10 +72,6 @@ def load_table(path=None, engine_factory=None):
                                 "`make blender-addon`, or set the engine's path)" % path)
     with engine_factory() as engine:
         return ParamTable(engine.call("params", timeout=60))
-
-
-def _finite(x):
-    return None if x is None or not math.isfinite(float(x)) else float(x)
 
 
 class Param:
@@ -132,31 +123,11 @@ class Param:
 
     def limits(self):
         """(min, max) for the property's hard limits (None where unbounded)."""
-        lo, hi = _finite(self.min), _finite(self.max)
-        if self.type == "integer":
-            lo = None if lo is None else int(max(INT32_MIN, math.ceil(lo + (1 if self.min_open else 0))))
-            hi = None if hi is None else int(min(INT32_MAX, math.floor(hi - (1 if self.max_open else 0))))
-            return lo, hi
-        if lo is not None and self.min_open:
-            lo += OPEN_BOUND_STEP * max(1.0, abs(lo))
-        if hi is not None and self.max_open:
-            hi -= OPEN_BOUND_STEP * max(1.0, abs(hi))
-        return lo, hi
+        return frontend.limits(self.entry)
 
     def soft_limits(self):
-        """(low, high) of the slider: the hard limits where finite and not far wider than the
-        default; else up to four times the default. The field still takes any value within the
-        hard limits."""
-        lo, hi = self.limits()
-        default = self.default if isinstance(self.default, (int, float)) and \
-            not isinstance(self.default, bool) else None
-        if lo is None:
-            lo = min(0, default) if default is not None else 0
-        if hi is None or hi - lo > 100 * max(1.0, abs(default or 0), abs(lo)):
-            reach = 4 * default if default else 0
-            step = 10 if self.type == "integer" else 1.0
-            hi = max(reach, lo + step) if hi is None else min(hi, max(reach, lo + step))
-        return (int(lo), int(hi)) if self.type == "integer" else (float(lo), float(hi))
+        """(low, high) of the slider; the field still takes any value within the hard limits."""
+        return frontend.slider_range(self.type, *self.limits(), self.default)
 
     def value_default(self):
         """The property's default (for an optional key without one: its low limit, or 0)."""

@@ -10,40 +10,20 @@ view and `top` its Top view. A viewport or a camera looks along its local -Z axi
 local +Z axis in world coordinates.
 """
 
-import math
+from .shared import frontend
 
 __all__ = ["view_from_direction", "view_text", "direction_of_region", "direction_of_camera"]
 
 
-def _axes(up):
-    if up == "z":
-        return (0.0, -1.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0)  # F, R, U
-    if up == "y":
-        return (0.0, 0.0, 1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)
-    raise ValueError("up must be 'y' or 'z', got %r" % up)
-
-
 def view_from_direction(d, up="z"):
     """(azimuth, elevation) in degrees of a direction toward the viewer."""
-    norm = math.sqrt(sum(c * c for c in d))
-    if not norm > 0:
-        raise ValueError("the view has no direction")
-    d = [c / norm for c in d]
-    f, r, u = _axes(up)
-    el = math.degrees(math.asin(max(-1.0, min(1.0, sum(a * b for a, b in zip(d, u))))))
-    along_f, along_r = sum(a * b for a, b in zip(d, f)), sum(a * b for a, b in zip(d, r))
-    az = math.degrees(math.atan2(along_r, along_f)) if math.hypot(along_f, along_r) > 1e-9 else 0.0
-    return az, el
-
-
-def _number(x):
-    text = ("%.3f" % x).rstrip("0").rstrip(".")
-    return "0" if text in ("-0", "") else text
+    return frontend.view_angles(d, up)
 
 
 def view_text(azimuth_deg, elevation_deg):
-    """The engine's "AZ,EL" text (degrees, to a thousandth)."""
-    return "%s,%s" % (_number(azimuth_deg), _number(max(-90.0, min(90.0, elevation_deg))))
+    """The engine's "AZ,EL" text, to a thousandth of a degree (Blender's matrices are single
+    precision: a camera turned by 90 degrees reads 90.000003)."""
+    return frontend.view_text(azimuth_deg, elevation_deg, decimals=3)
 
 
 def direction_of_region(region_3d):

@@ -9,6 +9,7 @@ import json
 import os
 import sys
 import tomllib
+import types
 import zipfile
 
 import pytest
@@ -22,10 +23,12 @@ import wiresculpt_engine  # noqa: E402
 
 
 def _module(name):
-    spec = importlib.util.spec_from_file_location("ws_" + name, os.path.join(ADDON, name + ".py"))
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    """A module of the add-on without running its __init__ (which needs Blender)."""
+    if "ws_addon" not in sys.modules:
+        package = types.ModuleType("ws_addon")
+        package.__path__ = [ADDON]
+        sys.modules["ws_addon"] = package
+    return importlib.import_module("ws_addon." + name)
 
 
 table_mod = _module("table")
@@ -55,11 +58,13 @@ def test_zip_holds_one_package_folder_with_client_table_and_manifest(built):
     names = built.namelist()
     assert all(n.startswith("wiresculpt/") for n in names), names
     for required in ("__init__.py", "blender_manifest.toml", "wiresculpt_engine.py",
+                     "wiresculpt_frontend.py", "shared.py",
                      "params_table.json", "table.py", "props.py", "operators.py", "panels.py",
                      "LICENSE"):
         assert "wiresculpt/" + required in names, required
-    with open(make_addon.CLIENT, "rb") as f:
-        assert built.read("wiresculpt/wiresculpt_engine.py") == f.read(), "the client was changed"
+    for shared in (make_addon.CLIENT, make_addon.FRONTEND):
+        with open(shared, "rb") as f:
+            assert built.read("wiresculpt/" + os.path.basename(shared)) == f.read(), shared
 
 
 def test_bl_info_and_manifest_agree(built):

@@ -29,6 +29,8 @@ third row of its world matrix (Maya's matrices act on row vectors).
 
 import math
 
+from .engine import frontend
+
 __all__ = ["NurbsForm", "periodic_nurbs", "distinct_control_points", "Units", "cm_per_unit",
            "view_from_matrix", "view_direction", "view_text", "CurveFormError"]
 
@@ -165,47 +167,24 @@ def cm_per_unit(unit):
             u for u in _CM_PER_UNIT if len(u) <= 2))))
 
 
-def _axes(up):
-    if up == "y":
-        return (0.0, 0.0, 1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)  # F, R, U
-    if up == "z":
-        return (0.0, -1.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0)
-    raise ValueError("up must be 'y' or 'z', got %r" % up)
-
-
 def view_direction(azimuth_deg, elevation_deg, up="y"):
     """d(az, el): the unit direction from the model's centre toward the camera."""
-    f, r, u = _axes(up)
-    az, el = math.radians(azimuth_deg), math.radians(elevation_deg)
-    return [math.cos(el) * (math.cos(az) * f[i] + math.sin(az) * r[i]) + math.sin(el) * u[i]
-            for i in range(3)]
+    return frontend.view_direction(azimuth_deg, elevation_deg, up)
 
 
 def view_from_matrix(matrix, up="y"):
     """(azimuth, elevation) in degrees of a camera's world matrix: 4 rows of 4 (or 16 numbers, row
     by row) with the camera's local +Z axis as the third row."""
     m = [float(x) for x in (matrix if len(matrix) == 16 else [c for row in matrix for c in row])]
-    z = m[8:11]
-    norm = math.sqrt(sum(c * c for c in z))
-    if not norm > 0:
+    try:
+        return frontend.view_angles(m[8:11], up)
+    except ValueError:
         raise ValueError("the camera matrix has no z axis")
-    d = [c / norm for c in z]
-    f, r, u = _axes(up)
-    el = math.degrees(math.asin(max(-1.0, min(1.0, sum(a * b for a, b in zip(d, u))))))
-    along_f, along_r = sum(a * b for a, b in zip(d, f)), sum(a * b for a, b in zip(d, r))
-    az = math.degrees(math.atan2(along_r, along_f)) if math.hypot(along_f, along_r) > 1e-9 else 0.0
-    return az, el
 
 
 def view_text(azimuth_deg, elevation_deg):
     """The engine's "AZ,EL" view text (degrees, to a millionth of a degree)."""
-    return "%s,%s" % (_number(azimuth_deg), _number(max(-90.0, min(90.0, elevation_deg))))
-
-
-def _number(x):
-    text = "%.6f" % x
-    text = text.rstrip("0").rstrip(".")
-    return "0" if text in ("-0", "") else text
+    return frontend.view_text(azimuth_deg, elevation_deg)
 
 
 def _dist(a, b):

@@ -22,12 +22,14 @@ except ImportError:  # a checkout: clients/python beside maya/
         raise
     sys.path.append(_checkout)
     import wiresculpt_engine as client  # noqa: E402
+import wiresculpt_frontend as frontend  # noqa: E402  (beside the client)
 
 Engine = client.Engine
 EngineError = client.EngineError
 EngineNotFound = client.EngineNotFound
 
-__all__ = ["Engine", "EngineError", "EngineNotFound", "find_binary", "MODULE_BIN", "client"]
+__all__ = ["Engine", "EngineError", "EngineNotFound", "find_binary", "MODULE_BIN", "client",
+           "frontend"]
 
 
 def find_binary(explicit=None):

@@ -20,17 +20,13 @@ each way; `units` (a curves.Units) converts the points.
 """
 
 import json
-import math
 import os
 import re
 
+from .engine import frontend
+
 __all__ = ["Param", "ParamTable", "attribute_name", "load_table", "table_path"]
 
-INT32_MAX = 2 ** 31 - 1
-INT32_MIN = -(2 ** 31)
-# An open bound is moved inward by this fraction of its size (at least this much), so that Maya's
-# inclusive limits refuse the bound itself as the engine does.
-OPEN_BOUND_STEP = 1e-6
 VIEW_SEPARATOR = ";"
 
 
@@ -98,32 +94,13 @@ class Param:
         bounds clamped to a 32-bit int."""
         if not self.numeric:
             return None, None
-        lo, hi = _finite(self.min), _finite(self.max)
-        if self.type == "integer":
-            lo = None if lo is None else int(max(INT32_MIN, math.ceil(lo + (1 if self.min_open else 0))))
-            hi = None if hi is None else int(min(INT32_MAX, math.floor(hi - (1 if self.max_open else 0))))
-            return lo, hi
-        if lo is not None and self.min_open:
-            lo += OPEN_BOUND_STEP * max(1.0, abs(lo))
-        if hi is not None and self.max_open:
-            hi -= OPEN_BOUND_STEP * max(1.0, abs(hi))
-        return lo, hi
+        return frontend.limits(self.entry)
 
     def slider_range(self):
         """(low, high) of a slider: the hard limits where finite; an unbounded side reaches four times
         the default (at least one step above the low end), and so does a side a hundred times wider
         than the default; the field beside the slider still takes any value within the limits."""
-        lo, hi = self.maya_limits()
-        default = self.default if isinstance(self.default, (int, float)) else None
-        if lo is None:
-            lo = min(0, default) if default is not None else 0
-        if hi is None or hi - lo > 100 * max(1.0, abs(default or 0), abs(lo)):
-            reach = 4 * default if default else 0
-            step = 10 if self.type == "integer" else 1.0
-            hi = max(reach, lo + step) if hi is None else min(hi, max(reach, lo + step))
-        if self.type == "integer":
-            return int(lo), int(hi)
-        return float(lo), float(hi)
+        return frontend.slider_range(self.type, *self.maya_limits(), self.default)
 
     # -- values -----------------------------------------------------------------------------
 
@@ -289,9 +266,3 @@ def _short_candidates(name):
         s = (initials[:2] or letters[:2]) + str(d % 10) if d < 10 else letters[0] + "%02d" % d
         if fresh(s[:3]):
             yield s[:3]
-
-
-def _finite(x):
-    return None if x is None or not math.isfinite(float(x)) else float(x)
-
-
