@@ -74,32 +74,17 @@ def load_table(path=None, engine_factory=None):
         return ParamTable(engine.call("params", timeout=60))
 
 
-class Param:
+class Param(frontend.TableEntry):
     """One entry of the table with its Blender name."""
 
     def __init__(self, entry, section):
-        self.entry = entry
-        self.section = section  # "generate" or "fabrication"
-        self.key = entry["key"]
-        self.type = entry["type"]
-        self.group = entry.get("group", "")
-        self.help = entry.get("help", "")
-        self.default = BLENDER_DEFAULTS.get(self.key, entry.get("default"))
-        self.choices = list(entry.get("choices") or [])
-        self.optional = bool(entry.get("optional", False))
-        self.stage = entry.get("stage")
-        self.min = entry.get("min")
-        self.max = entry.get("max")
-        self.min_open = bool(entry.get("min_open", False))
-        self.max_open = bool(entry.get("max_open", False))
+        super().__init__(entry, section)
+        self.default = BLENDER_DEFAULTS.get(self.key, self.default)
         self.name = identifier(self.key)
         if self.key == SIZE_KEY:
             self.default, self.optional = SIZE_DEFAULT_MM, False
         elif self.key == THICKNESS_KEY:
             self.default, self.optional = THICKNESS_DEFAULT_MM, False
-
-    def __repr__(self):
-        return "Param(%r, %s, %s)" % (self.key, self.type, self.group)
 
     @property
     def label(self):
@@ -140,13 +125,6 @@ class Param:
             return 0 if lo is None or lo <= 0 else int(lo)
         return 0.0 if lo is None or lo <= 0 else lo
 
-    def tooltip(self):
-        """The help text and the params key."""
-        text = self.help
-        if self.choices and not all(c in text for c in self.choices):
-            text += " (%s)" % ", ".join(self.choices)
-        return text + ". Params key: %s" % self.key
-
 
 class ParamTable:
     """Both sections of the table, in the engine's order, with Blender names."""
@@ -163,19 +141,11 @@ class ParamTable:
 
     def param(self, key):
         """The entry of a params key ('_' may stand for '-')."""
-        p = self._by_key.get(key) or self._by_key.get(key.replace("_", "-"))
-        if p is None:
-            raise KeyError("unknown params key %r" % key)
-        return p
+        return frontend.find_entry(self._by_key, key)
 
     def groups(self, section="generate"):
         """[(group, [Param, ...]), ...] in the table's order."""
-        out = []
-        for p in getattr(self, section):
-            if not out or out[-1][0] != p.group:
-                out.append((p.group, []))
-            out[-1][1].append(p)
-        return out
+        return frontend.groups(getattr(self, section))
 
     def model_keys(self):
         """The keys `open` needs (those whose change makes the model stale)."""

@@ -11,7 +11,8 @@ R = U x F = +X, the camera's direction from the model's centre is
 
 import math
 
-__all__ = ["limits", "slider_range", "view_angles", "view_direction", "view_text"]
+__all__ = ["TableEntry", "groups", "find_entry", "limits", "slider_range", "view_angles",
+           "view_direction", "view_text"]
 
 INT32_MAX = 2 ** 31 - 1
 INT32_MIN = -(2 ** 31)
@@ -55,6 +56,59 @@ def slider_range(kind, lo, hi, default):
     if kind == "integer":
         return int(lo), int(hi)
     return float(lo), float(hi)
+
+
+class TableEntry:
+    """One entry of the engine's parameter table (`serve`'s `params`): its fields as attributes.
+    The front ends add their own names for it."""
+
+    def __init__(self, entry, section):
+        self.entry = entry
+        self.section = section  # "generate" or "fabrication"
+        self.key = entry["key"]
+        self.type = entry["type"]
+        self.group = entry.get("group", "")
+        self.help = entry.get("help", "")
+        self.default = entry.get("default")
+        self.choices = list(entry.get("choices") or [])
+        self.optional = bool(entry.get("optional", False))
+        self.stage = entry.get("stage")
+        self.min = entry.get("min")
+        self.max = entry.get("max")
+        self.min_open = bool(entry.get("min_open", False))
+        self.max_open = bool(entry.get("max_open", False))
+
+    def __repr__(self):
+        return "%s(%r, %s, %s)" % (type(self).__name__, self.key, self.type, self.group)
+
+    @property
+    def numeric(self):
+        return self.type in ("number", "integer")
+
+    def tooltip(self):
+        """The help text (which says the range) and the params key, for a control's tooltip."""
+        text = self.help
+        if self.choices and not all(c in text for c in self.choices):
+            text += " (%s)" % ", ".join(self.choices)
+        return text + "  (params key: %s)" % self.key
+
+
+def groups(entries):
+    """[(group, [entry, ...]), ...] in the entries' order."""
+    out = []
+    for e in entries:
+        if not out or out[-1][0] != e.group:
+            out.append((e.group, []))
+        out[-1][1].append(e)
+    return out
+
+
+def find_entry(by_key, key):
+    """The entry of a params key in {key: entry} ('_' may stand for '-'); KeyError otherwise."""
+    e = by_key.get(key) or by_key.get(key.replace("_", "-"))
+    if e is None:
+        raise KeyError("unknown params key %r" % key)
+    return e
 
 
 def _axes(up):

@@ -58,34 +58,14 @@ def load_table(path=None, engine=None, reserved_flags=()):
     return ParamTable(engine.call("params", timeout=60), reserved_flags)
 
 
-class Param:
+class Param(frontend.TableEntry):
     """One entry of the table, with its Maya attribute name and flags."""
 
     def __init__(self, entry, section):
-        self.entry = entry
-        self.section = section  # "generate" or "fabrication"
-        self.key = entry["key"]
-        self.type = entry["type"]
-        self.group = entry.get("group", "")
-        self.help = entry.get("help", "")
-        self.default = entry.get("default")
-        self.choices = list(entry.get("choices") or [])
-        self.optional = bool(entry.get("optional", False))
-        self.stage = entry.get("stage")
-        self.min = entry.get("min")
-        self.max = entry.get("max")
-        self.min_open = bool(entry.get("min_open", False))
-        self.max_open = bool(entry.get("max_open", False))
+        super().__init__(entry, section)
         self.attr = attribute_name(self.key)
         self.short_flag = None  # set by ParamTable (unique over the command's flags)
         self.long_flag = None
-
-    def __repr__(self):
-        return "Param(%r, %s, %s)" % (self.key, self.type, self.group)
-
-    @property
-    def numeric(self):
-        return self.type in ("number", "integer")
 
     # -- limits and slider ranges -----------------------------------------------------------
 
@@ -159,13 +139,6 @@ class Param:
             return [int(v) for v in value]
         raise ValueError("%s: unknown parameter type %r" % (self.key, t))
 
-    def tooltip(self):
-        """The help text (which says the range) and the params key, for a control's annotation."""
-        text = self.help
-        if self.choices and not all(c in text for c in self.choices):
-            text += " (%s)" % ", ".join(self.choices)
-        return text + "  (params key: %s)" % self.key
-
 
 class ParamTable:
     """Both sections of the table, in the engine's order, with Maya names."""
@@ -184,22 +157,14 @@ class ParamTable:
 
     def param(self, key):
         """The entry of a params key ('_' may stand for '-')."""
-        p = self._by_key.get(key) or self._by_key.get(key.replace("_", "-"))
-        if p is None:
-            raise KeyError("unknown params key %r" % key)
-        return p
+        return frontend.find_entry(self._by_key, key)
 
     def by_attribute(self, attr):
         return self._by_attr[attr]
 
     def groups(self, section="generate"):
         """[(group, [Param, ...]), ...] in the table's order."""
-        out = []
-        for p in getattr(self, section):
-            if not out or out[-1][0] != p.group:
-                out.append((p.group, []))
-            out[-1][1].append(p)
-        return out
+        return frontend.groups(getattr(self, section))
 
     def options_from_attributes(self, values, units=None, section="generate"):
         """{attribute name: Maya value} -> {params key: engine value}, for the keys given."""
