@@ -16,7 +16,6 @@ Install from Disk in 4.2 and later):
 The parameter table is asked of the binary (`serve`'s `params` method). Standard library only.
 """
 
-import argparse
 import os
 import shutil
 import sys
@@ -24,7 +23,9 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from frontend_package import CLIENT, FRONTEND, parameter_table, table_json, write_zip  # noqa: E402
+import frontend_package  # noqa: E402
+from frontend_package import (CLIENT, FRONTEND, parameter_table, table_json,  # noqa: E402,F401
+                              write_zip)
 
 PACKAGE = "wiresculpt"
 SOURCE = os.path.join(HERE, PACKAGE)
@@ -63,18 +64,7 @@ def stage(out_dir, binary, with_binary):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--binary", required=True, help="the built wiresculpt binary")
-    ap.add_argument("--out", required=True, help="the zip to write")
-    ap.add_argument("--stage", help="the folder to stage the add-on in (default: beside the zip)")
-    ap.add_argument("--with-binary", action="store_true",
-                    help="copy the binary into the add-on (it is found there)")
-    args = ap.parse_args(argv)
-    stage_dir = args.stage or os.path.join(os.path.dirname(os.path.abspath(args.out)),
-                                           "blender-addon")
-    entries = stage(stage_dir, args.binary, args.with_binary)
-    write_zip(entries, args.out)
-    print("wrote %s (%d files; add-on staged in %s)" % (args.out, len(entries), stage_dir))
+    frontend_package.main(argv, __doc__.splitlines()[0], stage, "blender-addon", "add-on")
 
 
 if __name__ == "__main__":

@@ -18,7 +18,6 @@ The parameter table is asked of the binary (`serve`'s `params` method); the engi
 clients/python/wiresculpt_engine.py, copied unchanged. Standard library only.
 """
 
-import argparse
 import math
 import os
 import shutil
@@ -29,7 +28,9 @@ import zlib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from frontend_package import CLIENT, FRONTEND, parameter_table, table_json, write_zip  # noqa: E402
+import frontend_package  # noqa: E402
+from frontend_package import (CLIENT, FRONTEND, parameter_table, table_json,  # noqa: E402,F401
+                              write_zip)
 
 MODULE = "WireSculpt"
 
@@ -122,17 +123,7 @@ def icon_png(size):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--binary", required=True, help="the built wiresculpt binary")
-    ap.add_argument("--out", required=True, help="the zip to write")
-    ap.add_argument("--stage", help="the folder to stage the module in (default: beside the zip)")
-    ap.add_argument("--with-binary", action="store_true", help="copy the binary into bin/")
-    args = ap.parse_args(argv)
-    stage_dir = args.stage or os.path.join(os.path.dirname(os.path.abspath(args.out)),
-                                           "maya-module")
-    entries = stage(stage_dir, args.binary, args.with_binary)
-    write_zip(entries, args.out)
-    print("wrote %s (%d files; module staged in %s)" % (args.out, len(entries), stage_dir))
+    frontend_package.main(argv, __doc__.splitlines()[0], stage, "maya-module", "module")
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 parameter table asked of the built binary, the one Python engine client, and a zip whose bytes
 depend only on its files. Standard library only."""
 
+import argparse
 import json
 import os
 import stat
@@ -40,3 +41,21 @@ def write_zip(entries, zip_path):
             info.compress_type = zipfile.ZIP_DEFLATED
             with open(path, "rb") as f:
                 z.writestr(info, f.read())
+
+
+def main(argv, description, stage, default_stage, what):
+    """The packagers' command line: --binary, --out, --stage, --with-binary. `stage(dir, binary,
+    with_binary)` writes the files and returns [(path, archive name)]; `default_stage` is the
+    staging folder's name beside the zip; `what` names the package in the message."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--binary", required=True, help="the built wiresculpt binary")
+    ap.add_argument("--out", required=True, help="the zip to write")
+    ap.add_argument("--stage", help="the folder to stage the %s in (default: beside the zip)" % what)
+    ap.add_argument("--with-binary", action="store_true",
+                    help="copy the binary into the %s (it is found there)" % what)
+    args = ap.parse_args(argv)
+    stage_dir = args.stage or os.path.join(os.path.dirname(os.path.abspath(args.out)),
+                                           default_stage)
+    entries = stage(stage_dir, args.binary, args.with_binary)
+    write_zip(entries, args.out)
+    print("wrote %s (%d files; %s staged in %s)" % (args.out, len(entries), what, stage_dir))

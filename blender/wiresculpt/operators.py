@@ -536,32 +536,31 @@ class WIRESCULPT_OT_route_through_cursor(_EditOperator, bpy.types.Operator):
         return "edit.drag", {"point": _cursor(context)}
 
 
-class WIRESCULPT_OT_undo(_EditOperator, bpy.types.Operator):
+class _HistoryOperator(_EditOperator):
+    """A step through the engine's history of the wire's edits."""
+    method = flag = ""
+
+    @classmethod
+    def poll(cls, context):
+        state = wslink.link().state
+        return _EditOperator.poll.__func__(cls, context) and bool(state and state.get(cls.flag))
+
+    def request(self, context):
+        return self.method, {}
+
+
+class WIRESCULPT_OT_undo(_HistoryOperator, bpy.types.Operator):
     """Undo the engine's last edit of the wire"""
     bl_idname = "wiresculpt.undo"
     bl_label = "Undo Edit"
-
-    @classmethod
-    def poll(cls, context):
-        state = wslink.link().state
-        return _EditOperator.poll.__func__(cls, context) and bool(state and state.get("can_undo"))
-
-    def request(self, context):
-        return "undo", {}
+    method, flag = "undo", "can_undo"
 
 
-class WIRESCULPT_OT_redo(_EditOperator, bpy.types.Operator):
+class WIRESCULPT_OT_redo(_HistoryOperator, bpy.types.Operator):
     """Redo the edit undone last"""
     bl_idname = "wiresculpt.redo"
     bl_label = "Redo Edit"
-
-    @classmethod
-    def poll(cls, context):
-        state = wslink.link().state
-        return _EditOperator.poll.__func__(cls, context) and bool(state and state.get("can_redo"))
-
-    def request(self, context):
-        return "redo", {}
+    method, flag = "redo", "can_redo"
 
 
 class WIRESCULPT_OT_restart_engine(bpy.types.Operator):

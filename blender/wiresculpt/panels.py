@@ -66,18 +66,22 @@ def _length_text(context, length):
                                      precision=3)
 
 
+def _draw_list(layout, settings, p):
+    """A list option's items with + and - buttons."""
+    row = layout.row()
+    row.template_list("WIRESCULPT_UL_items", p.name, settings, p.name, settings,
+                      p.name + "_index", rows=2)
+    col = row.column(align=True)
+    for icon, action in (("ADD", "ADD"), ("REMOVE", "REMOVE")):
+        op = col.operator("wiresculpt.list_edit", text="", icon=icon)
+        op.key, op.action = p.key, action
+
+
 def _draw_param(layout, settings, p):
     if p.list_type:
         box = layout.column(align=True)
         box.label(text=p.label + ":")
-        row = box.row()
-        row.template_list("WIRESCULPT_UL_items", p.name, settings, p.name, settings,
-                          p.name + "_index", rows=2)
-        col = row.column(align=True)
-        add = col.operator("wiresculpt.list_edit", text="", icon="ADD")
-        add.key, add.action = p.key, "ADD"
-        rem = col.operator("wiresculpt.list_edit", text="", icon="REMOVE")
-        rem.key, rem.action = p.key, "REMOVE"
+        _draw_list(box, settings, p)
         if p.type == "point list":
             box.label(text="+ adds the 3D cursor", icon="INFO")
         return
@@ -146,14 +150,7 @@ class VIEW3D_PT_wiresculpt_view(_Base, bpy.types.Panel):
         col.operator("wiresculpt.use_view", icon="VIEW_CAMERA").add = False
         col.operator("wiresculpt.use_view", text="Add This View", icon="ADD").add = True
         p = props.table().param("view")
-        row = layout.row()
-        row.template_list("WIRESCULPT_UL_items", "view", settings, "view", settings,
-                          "view_index", rows=2)
-        col = row.column(align=True)
-        op = col.operator("wiresculpt.list_edit", text="", icon="ADD")
-        op.key, op.action = p.key, "ADD"
-        op = col.operator("wiresculpt.list_edit", text="", icon="REMOVE")
-        op.key, op.action = p.key, "REMOVE"
+        _draw_list(layout, settings, p)
         if not len(settings.view):
             layout.label(text="(empty: %s)" % ", ".join(p.default or []))
 

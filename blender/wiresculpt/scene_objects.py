@@ -221,21 +221,20 @@ def build_markers(scene, report, size):
     def to_scene(p_mm):
         return [(float(p_mm[i]) - float(t[i])) / scale for i in range(3)]
 
+    def marker(name, display, position_mm, figures):
+        obj = bpy.data.objects.new(name, None)
+        obj.empty_display_type = display
+        obj.empty_display_size = size
+        obj.location = to_scene(position_mm)
+        for key, value in figures.items():
+            obj[key] = float(value)
+        coll.objects.link(obj)
+
     for i, spot in enumerate(report.get("tight_spots", []), 1):
-        obj = bpy.data.objects.new("WireSculpt tight spot %d" % i, None)
-        obj.empty_display_type = "SPHERE"
-        obj.empty_display_size = size
-        obj.location = to_scene(spot["position_mm"])
-        obj["radius_mm"] = float(spot["radius_mm"])
-        obj["required_radius_mm"] = float(spot["required_radius_mm"])
-        coll.objects.link(obj)
+        marker("WireSculpt tight spot %d" % i, "SPHERE", spot["position_mm"],
+               {k: spot[k] for k in ("radius_mm", "required_radius_mm")})
     for i, c in enumerate(report.get("contacts", []), 1):
-        obj = bpy.data.objects.new("WireSculpt contact %d" % i, None)
-        obj.empty_display_type = "CUBE"
-        obj.empty_display_size = size
-        obj.location = to_scene(c["midpoint_mm"])
-        obj["gap_mm"] = float(c["gap_mm"])
-        coll.objects.link(obj)
+        marker("WireSculpt contact %d" % i, "CUBE", c["midpoint_mm"], {"gap_mm": c["gap_mm"]})
     show_markers(scene, scene.wiresculpt.show_markers)
 
 
