@@ -62,10 +62,12 @@ def register():
     for cls in operators.CLASSES:
         bpy.utils.register_class(cls)
     panels.register(params)
+    operators.register_handlers()
 
 
 def unregister():
     link.shutdown()
+    operators.unregister_handlers()
     panels.unregister()
     for cls in reversed(operators.CLASSES):
         bpy.utils.unregister_class(cls)

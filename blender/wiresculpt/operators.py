@@ -165,6 +165,74 @@ def apply_state(scene, state):
         summary = dict(state["summary"], rank=rank)
         _set_figures(settings.candidates_list[rank - 1], summary, edits > 0)
     scene_objects.build_sites(scene, state.get("sites", []), _site_size(lk))
+    _SITES_SHOWN[:] = _site_indices(scene)
+
+
+# -- site empties deleted in Blender ------------------------------------------------------------
+# Deleting a site's empty (X in the viewport, or in the outliner) removes the site from the wire:
+# a depsgraph handler notices the empty is gone and a timer asks the engine (the handler itself
+# must not change the scene).
+
+_SITES_SHOWN = []  # the site indices whose empties the add-on made last
+_sync_pending = []
+
+
+def _site_indices(scene):
+    return sorted(int(o[scene_objects.SITE_INDEX]) for o in scene_objects.site_objects(scene))
+
+
+def deleted_sites(scene):
+    """The sites whose empties the user deleted."""
+    present = set(_site_indices(scene))
+    return [i for i in _SITES_SHOWN if i not in present]
+
+
+def remove_deleted_sites(scene):
+    """Removes the sites whose empties were deleted from the wire (one edit each); an edit the
+    engine refuses (a wire keeps two sites) shows the wire as it is, its empties made again."""
+    lk = wslink.link()
+    gone = deleted_sites(scene)
+    if not gone or lk.busy or lk.engine is None or lk.state is None:
+        return 0
+    settings = scene.wiresculpt
+    removed = 0
+    try:
+        for index in gone:
+            apply_state(scene, lk.engine.call("edit.remove_site", {"site": index}, timeout=600))
+            removed += 1
+        settings.status = "removed site%s %s" % ("s" if removed > 1 else "",
+                                                 ", ".join(str(i) for i in gone))
+    except EngineError as e:
+        settings.status = _error_text(e)
+        apply_state(scene, lk.state)
+    return removed
+
+
+@bpy.app.handlers.persistent
+def _depsgraph_changed(scene, depsgraph=None):
+    if _sync_pending or not _SITES_SHOWN or wslink.link().busy or not deleted_sites(scene):
+        return
+    _sync_pending.append(scene.name)
+
+    def later():
+        name = _sync_pending.pop() if _sync_pending else None
+        target = bpy.data.scenes.get(name) if name else None
+        if target is not None:
+            remove_deleted_sites(target)
+        return None
+
+    bpy.app.timers.register(later, first_interval=0.05)
+
+
+def register_handlers():
+    if _depsgraph_changed not in bpy.app.handlers.depsgraph_update_post:
+        bpy.app.handlers.depsgraph_update_post.append(_depsgraph_changed)
+
+
+def unregister_handlers():
+    if _depsgraph_changed in bpy.app.handlers.depsgraph_update_post:
+        bpy.app.handlers.depsgraph_update_post.remove(_depsgraph_changed)
+    _SITES_SHOWN.clear()
 
 
 def candidate_changed(context):

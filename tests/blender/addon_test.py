@@ -298,6 +298,20 @@ def add_and_remove_a_site():
     assert bpy.ops.wiresculpt.remove_site() == {"FINISHED"}, settings().status
     assert len(_site_empties()) == len(sites)
     assert addon().link.link().state["edits"][-1]["op"] == "remove_site"
+    # Deleting a site's empty in Blender removes the site (the handler's timer does this in the
+    # interface; in the background it is called here).
+    ops = addon().operators
+    victim = _site_empties()[0]
+    index = int(victim["wiresculpt_site"])
+    bpy.data.objects.remove(victim)
+    bpy.context.view_layer.update()
+    assert ops.deleted_sites(bpy.context.scene) == [index]
+    assert ops.remove_deleted_sites(bpy.context.scene) == 1
+    state = addon().link.link().state
+    assert [x["removed"] for x in state["sites"] if x["index"] == index] == [True]
+    assert len(_site_empties()) == len(sites) - 1 and not ops.deleted_sites(bpy.context.scene)
+    assert bpy.ops.wiresculpt.undo() == {"FINISHED"}
+    assert len(_site_empties()) == len(sites)
 
 
 @case
