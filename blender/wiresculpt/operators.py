@@ -324,7 +324,7 @@ class _JobOperator:
             if left is not None:
                 text += ", %.0f s left" % left
             settings.status = text
-            settings.progress = fraction
+            settings.progress = 100.0 * fraction
             context.window_manager.progress_update(int(100 * fraction))
             context.workspace.status_text_set(text + "  (Esc cancels)")
             _redraw(context)

@@ -20,13 +20,18 @@ SPECIAL_KEYS = ("view",)
 FABRICATE_MAIN_KEYS = ("size-mm", "height-mm", "wire-mm", "gauge")
 
 
-def _wrapped(layout, text, icon="NONE", width=42):
+def _wrapped(layout, text, icon="NONE", context=None):
+    """Labels of the text wrapped to the sidebar's width."""
+    width = 40
+    if context is not None and context.region is not None:
+        scale = context.preferences.system.ui_scale
+        width = max(16, int(context.region.width / (7.0 * scale)) - 5)
     lines = []
     for paragraph in str(text).splitlines() or [""]:
         lines += textwrap.wrap(paragraph, width) or [""]
     col = layout.column(align=True)
     for i, line in enumerate(lines):
-        col.label(text=line, icon=icon if i == 0 else "BLANK1")
+        col.label(text=line, icon=icon if i == 0 or icon == "NONE" else "BLANK1")
 
 
 class WIRESCULPT_UL_items(bpy.types.UIList):
@@ -113,7 +118,8 @@ class VIEW3D_PT_wiresculpt(_Base, bpy.types.Panel):
         except wslink.EngineNotFound as e:
             box = layout.box()
             box.alert = True
-            _wrapped(box, "The WireSculpt engine is missing. %s" % e, icon="ERROR")
+            box.label(text="Engine not found", icon="ERROR")
+            _wrapped(box, str(e)[:1].upper() + str(e)[1:], context=context)
             box.operator("preferences.addon_show", text="Set its path in Preferences",
                          icon="PREFERENCES").module = __package__
             binary = None
@@ -124,8 +130,8 @@ class VIEW3D_PT_wiresculpt(_Base, bpy.types.Panel):
             layout.label(text=obj.name, icon="MESH_DATA")
         lk = wslink.link()
         if settings.running:
-            row = layout.row()
-            row.prop(settings, "progress", text=settings.status or "working", slider=True)
+            _wrapped(layout, settings.status or "working", icon="SORTTIME", context=context)
+            layout.prop(settings, "progress", text="", slider=True)
             layout.label(text="Esc cancels", icon="EVENT_ESC")
         else:
             row = layout.row()
@@ -133,7 +139,7 @@ class VIEW3D_PT_wiresculpt(_Base, bpy.types.Panel):
             row.enabled = binary is not None
             row.operator("wiresculpt.generate", icon="CURVE_NCIRCLE")
             if settings.status:
-                _wrapped(layout, settings.status,
+                _wrapped(layout, settings.status, context=context,
                          icon="ERROR" if "failed" in settings.status else "INFO")
         if lk.engine is not None and lk.engine.alive:
             layout.operator("wiresculpt.restart_engine", icon="FILE_REFRESH", emboss=False)

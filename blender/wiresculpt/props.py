@@ -124,7 +124,8 @@ def _annotations(table):
                               description="The mesh object the candidates were generated on"),
         # What the engine said last: progress while it runs, the error when it failed.
         status=StringProperty(name="Status", default=""),
-        progress=FloatProperty(name="Progress", default=0.0, min=0.0, max=1.0, subtype="FACTOR"),
+        progress=FloatProperty(name="Progress", default=0.0, min=0.0, max=100.0, precision=0,
+                               subtype="PERCENTAGE", description="Of the stage that runs"),
         running=BoolProperty(name="Running", default=False),
         # The last fabrication pack.
         pack_dir=StringProperty(name="Pack", subtype="DIR_PATH", default=""),
