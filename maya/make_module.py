@@ -6,7 +6,8 @@ Layout of the zip (unzip it into a folder on MAYA_MODULE_PATH, e.g. ~/maya/modul
 
     WireSculpt.mod                 the module description, pointing at ./WireSculpt
     WireSculpt/plug-ins/           wiresculpt_maya.py (MAYA_PLUG_IN_PATH)
-    WireSculpt/scripts/            wsmaya/ and wiresculpt_engine.py (PYTHONPATH, MAYA_SCRIPT_PATH)
+    WireSculpt/scripts/            wsmaya/, wiresculpt_engine.py and wiresculpt_frontend.py
+                                   (PYTHONPATH, MAYA_SCRIPT_PATH)
     WireSculpt/scripts/wsmaya/params_table.json   the engine's parameter table, for the node's
                                    attributes at load time
     WireSculpt/icons/              wiresculpt.png, the shelf icon (XBMLANGPATH)
@@ -15,7 +16,8 @@ Layout of the zip (unzip it into a folder on MAYA_MODULE_PATH, e.g. ~/maya/modul
     WireSculpt/docs/maya.md, LICENSE
 
 The parameter table is asked of the binary (`serve`'s `params` method); the engine client is
-clients/python/wiresculpt_engine.py, copied unchanged. Standard library only.
+clients/python/wiresculpt_engine.py, copied unchanged with its neighbour wiresculpt_frontend.py
+(the table's limits, the views). Standard library only.
 """
 
 import math

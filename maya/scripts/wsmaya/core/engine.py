@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The engine process: the shared Python client and the `wiresculpt` binary.
 
-The client is clients/python/wiresculpt_engine.py of the repository, shipped unchanged in the
+The client is clients/python/wiresculpt_engine.py of the repository (with wiresculpt_frontend.py,
+what the Python front ends share), shipped unchanged in the
 module's scripts/ folder by `make maya-module`; run from a checkout (the module path pointing at the
 repository's maya/ folder) it is imported from clients/python instead. The binary is looked for in
 $WIRESCULPT_BIN, the module's bin/ folder and PATH (the client's find_engine).
