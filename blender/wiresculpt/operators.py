@@ -89,8 +89,8 @@ def _generate_job(lk, open_params, fingerprint, opts, shown):
         lk.opened = None
         lk.model_info = yield ("open", open_params)
         lk.opened = fingerprint
-    lk.state = None
     summary = yield ("generate", {"options": opts})
+    lk.state = None  # a new set of candidates ends the engine's edit history
     lk.summaries = summary["candidates"]
     candidates = []
     for c in lk.summaries:
@@ -370,7 +370,7 @@ class WIRESCULPT_OT_generate(_JobOperator, bpy.types.Operator):
     """Generate candidate wires on the active mesh (what the engine has cached is not computed again)"""
     bl_idname = "wiresculpt.generate"
     bl_label = "Generate"
-    bl_options = {"REGISTER"}
+    bl_options = {"REGISTER", "UNDO"}
 
     @classmethod
     def poll(cls, context):
@@ -402,7 +402,7 @@ class WIRESCULPT_OT_fabricate(_JobOperator, bpy.types.Operator):
     """Write the fabrication pack of the wire shown, as it is now in Blender (edits included), into a folder"""
     bl_idname = "wiresculpt.fabricate"
     bl_label = "Fabricate"
-    bl_options = {"REGISTER"}
+    bl_options = {"REGISTER", "UNDO"}
 
     directory: StringProperty(name="Folder", subtype="DIR_PATH",
                               description="The folder the pack is written into")

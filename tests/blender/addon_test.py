@@ -264,6 +264,24 @@ def candidate_slider_shows_one():
     assert abs(shown().data.bevel_depth - before / 2) < 1e-9
 
 
+@case
+def a_bad_option_is_reported_and_changes_nothing():
+    s = settings()
+    before = [control_points(o) for _, o in sorted(candidate_objects().items())]
+    s.view[0].text = "sideways"
+    try:
+        bpy.ops.wiresculpt.generate()
+    except RuntimeError as e:
+        assert "view" in str(e), str(e)
+    else:
+        raise AssertionError("a bad view was taken")
+    assert "failed" in s.status and "view" in s.status, s.status
+    assert [control_points(o) for _, o in sorted(candidate_objects().items())] == before
+    assert len(s.candidates_list) == SHARED["count"]
+    assert addon().link.link().state is not None, "the edited state was dropped"
+    s.view[0].text = "90,0"
+
+
 def _site_empties():
     return addon().scene_objects.site_objects(bpy.context.scene)
 
