@@ -9,7 +9,6 @@ Blender runs with a window (under xvfb-run where there is no display):
 The steps run from a timer, so that the window is drawn between them.
 """
 
-import math
 import os
 import sys
 

@@ -117,7 +117,8 @@ class Runner:
         try:
             result = self.engine.poll(self.rid)
         except EngineError as e:
-            self._advance(lambda: self.job.throw(e))
+            error = e
+            self._advance(lambda: self.job.throw(error))
             return self.done
         if result is None and not self.engine.alive:
             self._advance(lambda: self.job.throw(EngineError(

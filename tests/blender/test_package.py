@@ -80,6 +80,8 @@ def test_bl_info_and_manifest_agree(built):
     assert tuple(int(x) for x in manifest["blender_version_min"].split(".")) >= (4, 2, 0)
     assert manifest["license"] == ["SPDX:GPL-3.0-or-later"]
     assert len(manifest["tagline"]) <= 64 and manifest["tagline"][-1] not in ".!?"
+    for reason in manifest.get("permissions", {}).values():  # the extension platform's limits
+        assert len(reason) <= 64 and reason[-1] not in ".!?", reason
 
 
 def test_table_in_the_zip_is_the_engines(built, engine_table):
