@@ -6,7 +6,8 @@ Layout of the zip (unzip it into a folder on MAYA_MODULE_PATH, e.g. ~/maya/modul
 
     WireSculpt.mod                 the module description, pointing at ./WireSculpt
     WireSculpt/plug-ins/           wiresculpt_maya.py (MAYA_PLUG_IN_PATH)
-    WireSculpt/scripts/            wsmaya/ and wiresculpt_engine.py (PYTHONPATH, MAYA_SCRIPT_PATH)
+    WireSculpt/scripts/            wsmaya/, wiresculpt_engine.py and wiresculpt_frontend.py
+                                   (PYTHONPATH, MAYA_SCRIPT_PATH)
     WireSculpt/scripts/wsmaya/params_table.json   the engine's parameter table, for the node's
                                    attributes at load time
     WireSculpt/icons/              wiresculpt.png, the shelf icon (XBMLANGPATH)
@@ -15,33 +16,25 @@ Layout of the zip (unzip it into a folder on MAYA_MODULE_PATH, e.g. ~/maya/modul
     WireSculpt/docs/maya.md, LICENSE
 
 The parameter table is asked of the binary (`serve`'s `params` method); the engine client is
-clients/python/wiresculpt_engine.py, copied unchanged. Standard library only.
+clients/python/wiresculpt_engine.py, copied unchanged with its neighbour wiresculpt_frontend.py
+(the table's limits, the views). Standard library only.
 """
 
-import argparse
-import json
 import math
 import os
 import shutil
-import stat
 import struct
 import sys
-import zipfile
 import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-CLIENT = os.path.join(ROOT, "clients", "python", "wiresculpt_engine.py")
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import frontend_package  # noqa: E402
+from frontend_package import (CLIENT, FRONTEND, parameter_table, table_json,  # noqa: E402,F401
+                              write_zip)
+
 MODULE = "WireSculpt"
-# Zip entries get this fixed time, so that the same sources make the same zip.
-ZIP_TIME = (2024, 1, 1, 0, 0, 0)
-
-
-def parameter_table(binary):
-    sys.path.insert(0, os.path.dirname(CLIENT))
-    import wiresculpt_engine
-    with wiresculpt_engine.Engine(binary) as engine:
-        return engine.call("params", timeout=60)
 
 
 def module_file(path):
@@ -81,10 +74,11 @@ def stage(out_dir, binary, with_binary):
                     src = os.path.join(dirpath, name)
                     with open(src, "rb") as f:
                         put(os.path.relpath(src, HERE).replace(os.sep, "/"), f.read())
-    with open(CLIENT, "rb") as f:
-        put("scripts/wiresculpt_engine.py", f.read())
+    for shared in (CLIENT, FRONTEND):
+        with open(shared, "rb") as f:
+            put("scripts/" + os.path.basename(shared), f.read())
     table = parameter_table(binary)
-    put("scripts/wsmaya/params_table.json", json.dumps(table, indent=1, sort_keys=True) + "\n")
+    put("scripts/wsmaya/params_table.json", table_json(table))
     put("icons/wiresculpt.png", icon_png(32))
     with open(os.path.join(HERE, "bin", "README.txt"), "rb") as f:
         put("bin/README.txt", f.read())
@@ -97,18 +91,6 @@ def stage(out_dir, binary, with_binary):
             with open(src, "rb") as f:
                 put(rel, f.read())
     return sorted(files.items(), key=lambda kv: kv[1])
-
-
-def write_zip(entries, zip_path):
-    os.makedirs(os.path.dirname(os.path.abspath(zip_path)), exist_ok=True)
-    with zipfile.ZipFile(zip_path, "w", zipfile.ZIP_DEFLATED) as z:
-        for path, name in entries:
-            info = zipfile.ZipInfo(name, ZIP_TIME)
-            mode = stat.S_IMODE(os.stat(path).st_mode)
-            info.external_attr = (stat.S_IFREG | mode) << 16
-            info.compress_type = zipfile.ZIP_DEFLATED
-            with open(path, "rb") as f:
-                z.writestr(info, f.read())
 
 
 def icon_png(size):
@@ -143,17 +125,7 @@ def icon_png(size):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--binary", required=True, help="the built wiresculpt binary")
-    ap.add_argument("--out", required=True, help="the zip to write")
-    ap.add_argument("--stage", help="the folder to stage the module in (default: beside the zip)")
-    ap.add_argument("--with-binary", action="store_true", help="copy the binary into bin/")
-    args = ap.parse_args(argv)
-    stage_dir = args.stage or os.path.join(os.path.dirname(os.path.abspath(args.out)),
-                                           "maya-module")
-    entries = stage(stage_dir, args.binary, args.with_binary)
-    write_zip(entries, args.out)
-    print("wrote %s (%d files; module staged in %s)" % (args.out, len(entries), stage_dir))
+    frontend_package.main(argv, __doc__.splitlines()[0], stage, "maya-module", "module")
 
 
 if __name__ == "__main__":

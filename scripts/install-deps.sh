@@ -19,6 +19,7 @@ PACKAGES=(
   python3 time                        # make bench: timing whole processes and writing the report
   libimgui-dev libglfw3-dev libgl-dev # WireSculpt Studio: Dear ImGui (GLFW + OpenGL 3 backends), GLFW 3.3, GL
   xvfb xauth libgl1-mesa-dri          # the studio's tests: a virtual X display, Mesa's software OpenGL
+  blender                             # the Blender add-on's tests run inside Blender (3.4)
 )
 
 missing=()

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The engine process: the shared Python client and the `wiresculpt` binary.
 
-The client is clients/python/wiresculpt_engine.py of the repository, shipped unchanged in the
+The client is clients/python/wiresculpt_engine.py of the repository (with wiresculpt_frontend.py,
+what the Python front ends share), shipped unchanged in the
 module's scripts/ folder by `make maya-module`; run from a checkout (the module path pointing at the
 repository's maya/ folder) it is imported from clients/python instead. The binary is looked for in
 $WIRESCULPT_BIN, the module's bin/ folder and PATH (the client's find_engine).
@@ -22,12 +23,14 @@ except ImportError:  # a checkout: clients/python beside maya/
         raise
     sys.path.append(_checkout)
     import wiresculpt_engine as client  # noqa: E402
+import wiresculpt_frontend as frontend  # noqa: E402  (beside the client)
 
 Engine = client.Engine
 EngineError = client.EngineError
 EngineNotFound = client.EngineNotFound
 
-__all__ = ["Engine", "EngineError", "EngineNotFound", "find_binary", "MODULE_BIN", "client"]
+__all__ = ["Engine", "EngineError", "EngineNotFound", "find_binary", "MODULE_BIN", "client",
+           "frontend"]
 
 
 def find_binary(explicit=None):

@@ -20,17 +20,13 @@ each way; `units` (a curves.Units) converts the points.
 """
 
 import json
-import math
 import os
 import re
 
+from .engine import frontend
+
 __all__ = ["Param", "ParamTable", "attribute_name", "load_table", "table_path"]
 
-INT32_MAX = 2 ** 31 - 1
-INT32_MIN = -(2 ** 31)
-# An open bound is moved inward by this fraction of its size (at least this much), so that Maya's
-# inclusive limits refuse the bound itself as the engine does.
-OPEN_BOUND_STEP = 1e-6
 VIEW_SEPARATOR = ";"
 
 
@@ -62,34 +58,14 @@ def load_table(path=None, engine=None, reserved_flags=()):
     return ParamTable(engine.call("params", timeout=60), reserved_flags)
 
 
-class Param:
+class Param(frontend.TableEntry):
     """One entry of the table, with its Maya attribute name and flags."""
 
     def __init__(self, entry, section):
-        self.entry = entry
-        self.section = section  # "generate" or "fabrication"
-        self.key = entry["key"]
-        self.type = entry["type"]
-        self.group = entry.get("group", "")
-        self.help = entry.get("help", "")
-        self.default = entry.get("default")
-        self.choices = list(entry.get("choices") or [])
-        self.optional = bool(entry.get("optional", False))
-        self.stage = entry.get("stage")
-        self.min = entry.get("min")
-        self.max = entry.get("max")
-        self.min_open = bool(entry.get("min_open", False))
-        self.max_open = bool(entry.get("max_open", False))
+        super().__init__(entry, section)
         self.attr = attribute_name(self.key)
         self.short_flag = None  # set by ParamTable (unique over the command's flags)
         self.long_flag = None
-
-    def __repr__(self):
-        return "Param(%r, %s, %s)" % (self.key, self.type, self.group)
-
-    @property
-    def numeric(self):
-        return self.type in ("number", "integer")
 
     # -- limits and slider ranges -----------------------------------------------------------
 
@@ -98,32 +74,13 @@ class Param:
         bounds clamped to a 32-bit int."""
         if not self.numeric:
             return None, None
-        lo, hi = _finite(self.min), _finite(self.max)
-        if self.type == "integer":
-            lo = None if lo is None else int(max(INT32_MIN, math.ceil(lo + (1 if self.min_open else 0))))
-            hi = None if hi is None else int(min(INT32_MAX, math.floor(hi - (1 if self.max_open else 0))))
-            return lo, hi
-        if lo is not None and self.min_open:
-            lo += OPEN_BOUND_STEP * max(1.0, abs(lo))
-        if hi is not None and self.max_open:
-            hi -= OPEN_BOUND_STEP * max(1.0, abs(hi))
-        return lo, hi
+        return frontend.limits(self.entry)
 
     def slider_range(self):
         """(low, high) of a slider: the hard limits where finite; an unbounded side reaches four times
         the default (at least one step above the low end), and so does a side a hundred times wider
         than the default; the field beside the slider still takes any value within the limits."""
-        lo, hi = self.maya_limits()
-        default = self.default if isinstance(self.default, (int, float)) else None
-        if lo is None:
-            lo = min(0, default) if default is not None else 0
-        if hi is None or hi - lo > 100 * max(1.0, abs(default or 0), abs(lo)):
-            reach = 4 * default if default else 0
-            step = 10 if self.type == "integer" else 1.0
-            hi = max(reach, lo + step) if hi is None else min(hi, max(reach, lo + step))
-        if self.type == "integer":
-            return int(lo), int(hi)
-        return float(lo), float(hi)
+        return frontend.slider_range(self.type, *self.maya_limits(), self.default)
 
     # -- values -----------------------------------------------------------------------------
 
@@ -182,13 +139,6 @@ class Param:
             return [int(v) for v in value]
         raise ValueError("%s: unknown parameter type %r" % (self.key, t))
 
-    def tooltip(self):
-        """The help text (which says the range) and the params key, for a control's annotation."""
-        text = self.help
-        if self.choices and not all(c in text for c in self.choices):
-            text += " (%s)" % ", ".join(self.choices)
-        return text + "  (params key: %s)" % self.key
-
 
 class ParamTable:
     """Both sections of the table, in the engine's order, with Maya names."""
@@ -207,22 +157,14 @@ class ParamTable:
 
     def param(self, key):
         """The entry of a params key ('_' may stand for '-')."""
-        p = self._by_key.get(key) or self._by_key.get(key.replace("_", "-"))
-        if p is None:
-            raise KeyError("unknown params key %r" % key)
-        return p
+        return frontend.find_entry(self._by_key, key)
 
     def by_attribute(self, attr):
         return self._by_attr[attr]
 
     def groups(self, section="generate"):
         """[(group, [Param, ...]), ...] in the table's order."""
-        out = []
-        for p in getattr(self, section):
-            if not out or out[-1][0] != p.group:
-                out.append((p.group, []))
-            out[-1][1].append(p)
-        return out
+        return frontend.groups(getattr(self, section))
 
     def options_from_attributes(self, values, units=None, section="generate"):
         """{attribute name: Maya value} -> {params key: engine value}, for the keys given."""
@@ -289,9 +231,3 @@ def _short_candidates(name):
         s = (initials[:2] or letters[:2]) + str(d % 10) if d < 10 else letters[0] + "%02d" % d
         if fresh(s[:3]):
             yield s[:3]
-
-
-def _finite(x):
-    return None if x is None or not math.isfinite(float(x)) else float(x)
-
-
