@@ -127,8 +127,7 @@ int run(const GeodesicArgs& args) {
   for (long s : args.sources) points.push_back(working_point_of_input_vertex(model, s));
 
   progress.report("factor", 0.0);
-  HeatOptions heat;
-  heat.time_factor = params.time_factor;
+  HeatOptions heat = params.heat_options();
   heat.backend = choose_backend(args);
   const HeatGeodesics solver(model.working.mesh, heat);
   progress.report("factor", 1.0);

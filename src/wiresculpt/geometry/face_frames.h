@@ -8,6 +8,10 @@
 
 #include "wiresculpt/mesh/tri_mesh.h"
 
+namespace ws {
+struct IntrinsicTriangulation;
+}
+
 namespace ws::detail {
 
 // Faces whose area is below kMinAreaRatio * (sum of squared edge lengths) are treated as having
@@ -27,15 +31,21 @@ struct FaceFrame {
 };
 
 std::vector<FaceFrame> face_frames(const TriMesh& mesh);
+// The same for the faces of an intrinsic triangulation, each laid out in a plane of its own
+// (z = 0) from its edge lengths.
+std::vector<FaceFrame> intrinsic_face_frames(const IntrinsicTriangulation& tri);
 
 // The cotan Laplacian assembled column by column (no triplet sort), with what the same pass
 // learns about the edges: boundary vertices (on an edge used by one face) and the mean length
-// of the unique undirected edges.
+// of the unique undirected edges (both only when `positions` is given: on an intrinsic
+// triangulation, whose faces F need not be those of the mesh, they come from the triangulation).
 struct CotanAssembly {
   Eigen::SparseMatrix<double> L;
   std::vector<char> boundary_vertex;
   double mean_edge_length = 0.0;
 };
-CotanAssembly assemble_cotan_laplacian(const TriMesh& mesh, const std::vector<FaceFrame>& frames);
+CotanAssembly assemble_cotan_laplacian(int num_vertices, const Eigen::MatrixX3i& F,
+                                       const std::vector<FaceFrame>& frames,
+                                       const Eigen::MatrixX3d* positions);
 
 }  // namespace ws::detail

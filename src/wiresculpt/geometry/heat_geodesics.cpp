@@ -15,6 +15,7 @@
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/core/parallel.h"
 #include "wiresculpt/geometry/face_frames.h"
+#include "wiresculpt/geometry/intrinsic_delaunay.h"
 
 namespace ws {
 namespace {
@@ -57,6 +58,7 @@ struct HeatGeodesics::Impl {
   double t = 0.0;
   bool boundary = false;
   bool dirichlet = false;  // a second, Dirichlet heat system is factored and averaged in
+  bool intrinsic = false;  // operators of the intrinsic Delaunay triangulation
   int nv = 0;
   int nf = 0;
   std::vector<int> corner;     // 3 per face: vertex indices
@@ -94,7 +96,7 @@ struct HeatGeodesics::Impl {
     Sample s;
     const Vec3 x = position(mesh, p);
     for (int k = 0; k < 3; ++k) {
-      s.v[k] = corner[3 * p.face + k];
+      s.v[k] = mesh.F(p.face, k);  // the input's face (corner[] may hold flipped faces)
       s.w[k] = p.bary[k];
       s.r[k] = (mesh.vertex(s.v[k]) - x).norm();
     }
@@ -118,13 +120,32 @@ void HeatGeodesics::Impl::build() {
 
   // Per-face precomputation: a query's gradient and divergence become two short loops over
   // these numbers. The gradient direction only needs grad(u) up to a positive factor, so the
-  // basis is A' grad(hat_k), which is also exactly what the divergence needs.
-  const std::vector<detail::FaceFrame> frames = detail::face_frames(mesh);
+  // basis is A' grad(hat_k), which is also exactly what the divergence needs. On the intrinsic
+  // triangulation the faces are its own (same vertices, flipped edges), each in its own plane.
+  intrinsic = options.triangulation == HeatTriangulation::kIntrinsicDelaunay ||
+              (options.triangulation == HeatTriangulation::kAuto &&
+               non_delaunay_edge_share(mesh) > kAutoIntrinsicShare);
+  std::vector<detail::FaceFrame> frames;
+  Eigen::MatrixX3i faces;
+  std::vector<char> intrinsic_boundary;
+  double intrinsic_h = 0.0;
+  if (intrinsic) {
+    IntrinsicOptions io;
+    io.mollify = options.mollify;
+    IntrinsicTriangulation tri = intrinsic_delaunay(mesh, io);
+    frames = detail::intrinsic_face_frames(tri);
+    faces = std::move(tri.F);
+    intrinsic_boundary = std::move(tri.boundary_vertex);
+    intrinsic_h = tri.mean_edge_length;
+  } else {
+    frames = detail::face_frames(mesh);
+    faces = mesh.F;
+  }
   corner.resize(3 * static_cast<std::size_t>(nf));
   basis.resize(9 * static_cast<std::size_t>(nf));
   for (int f = 0; f < nf; ++f) {
     for (int k = 0; k < 3; ++k) {
-      corner[3 * f + k] = mesh.F(f, k);
+      corner[3 * f + k] = faces(f, k);
       const Vec3 b = frames[f].clamped_area * frames[f].grad[k];
       for (int c = 0; c < 3; ++c) basis[9 * f + 3 * k + c] = b[c];
     }
@@ -153,10 +174,11 @@ void HeatGeodesics::Impl::build() {
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) used[mesh.F(f, k)] = 1;
 
-  const detail::CotanAssembly assembly = detail::assemble_cotan_laplacian(mesh, frames);
+  const detail::CotanAssembly assembly =
+      detail::assemble_cotan_laplacian(nv, faces, frames, intrinsic ? nullptr : &mesh.V);
   const SparseMatrix& L = assembly.L;
-  const std::vector<char>& on_boundary = assembly.boundary_vertex;
-  h = assembly.mean_edge_length;
+  const std::vector<char>& on_boundary = intrinsic ? intrinsic_boundary : assembly.boundary_vertex;
+  h = intrinsic ? intrinsic_h : assembly.mean_edge_length;
   if (!(h > 0.0)) throw SolverError("geodesics: the mesh has no edge of positive length");
   t = options.time_factor * h * h;
   for (int i = 0; i < nv; ++i)
@@ -303,6 +325,7 @@ const TriMesh& HeatGeodesics::mesh() const { return impl_->mesh; }
 double HeatGeodesics::time_step() const { return impl_->t; }
 double HeatGeodesics::mean_edge_length() const { return impl_->h; }
 bool HeatGeodesics::has_boundary() const { return impl_->boundary; }
+bool HeatGeodesics::intrinsic() const { return impl_->intrinsic; }
 
 Eigen::VectorXd HeatGeodesics::distance(std::span<const int> source_vertices) const {
   if (source_vertices.empty()) throw OptionError("geodesic distance needs at least one source");

@@ -41,6 +41,21 @@
 
 namespace ws {
 
+// Which triangulation the operators are built on (docs/method.md §2). The intrinsic Delaunay
+// triangulation (geometry/intrinsic_delaunay.h) has the same vertices, so the distances are at
+// the mesh's own vertices either way; only L, the mass, the gradient and the divergence change.
+enum class HeatTriangulation {
+  kAuto,               // intrinsic when the mesh is badly shaped (non_delaunay_edge_share above
+                       // kAutoIntrinsicShare), else the mesh's own triangles
+  kExtrinsic,          // the mesh's own triangles
+  kIntrinsicDelaunay,  // always the intrinsic Delaunay triangulation (after mollification)
+};
+// kAuto switches to the intrinsic triangulation when more than this share of the interior edges
+// has a negative cotan weight. Measured: the isotropic working meshes of the shared models
+// 0.05-0.23%; the models as they are 0.05% (cat) to 17% (torus); the needle test meshes 23-25%
+// (docs/method.md §2).
+inline constexpr double kAutoIntrinsicShare = 0.01;
+
 struct HeatOptions {
   // m in t = m * h^2. Larger values smooth the distance (useful on noisy or badly shaped meshes)
   // at some cost in accuracy. With the robust normalisation below, the default is also the most
@@ -51,6 +66,9 @@ struct HeatOptions {
   // Average Neumann and Dirichlet heat solutions on meshes with boundary (else Neumann only).
   bool average_boundary_conditions = true;
   SolverBackend backend = default_solver_backend();
+  HeatTriangulation triangulation = HeatTriangulation::kAuto;
+  // epsilon of the intrinsic mollification (IntrinsicOptions::mollify).
+  double mollify = 1e-5;
 };
 
 class HeatGeodesics {
@@ -81,7 +99,8 @@ class HeatGeodesics {
 
   const TriMesh& mesh() const;
   double time_step() const;  // t
-  double mean_edge_length() const;
+  double mean_edge_length() const;  // of the triangulation used (intrinsic when it is used)
+  bool intrinsic() const;           // the operators are those of the intrinsic triangulation
   bool has_boundary() const;
 
  private:

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "wiresculpt/geometry/face_frames.h"
+#include "wiresculpt/geometry/intrinsic_delaunay.h"
 
 namespace ws {
 namespace detail {
@@ -42,15 +43,17 @@ std::vector<FaceFrame> face_frames(const TriMesh& mesh) {
   return frames;
 }
 
-CotanAssembly assemble_cotan_laplacian(const TriMesh& mesh, const std::vector<FaceFrame>& frames) {
-  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
+CotanAssembly assemble_cotan_laplacian(int num_vertices, const Eigen::MatrixX3i& F,
+                                       const std::vector<FaceFrame>& frames,
+                                       const Eigen::MatrixX3d* positions) {
+  const int nv = num_vertices, nf = static_cast<int>(F.rows());
   // Bucket every off-diagonal face contribution by column, then merge each column's few
   // entries: linear work, and the multiplicity of an entry is the number of faces on the edge.
   std::vector<int> start(nv + 1, 0);
   for (int f = 0; f < nf; ++f)
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
-        if (a != b && mesh.F(f, a) != mesh.F(f, b)) ++start[mesh.F(f, b) + 1];
+        if (a != b && F(f, a) != F(f, b)) ++start[F(f, b) + 1];
   for (int i = 0; i < nv; ++i) start[i + 1] += start[i];
   std::vector<std::pair<int, double>> bucket(start[nv]);
   std::vector<int> fill(start.begin(), start.end() - 1);
@@ -58,7 +61,7 @@ CotanAssembly assemble_cotan_laplacian(const TriMesh& mesh, const std::vector<Fa
     const FaceFrame& fr = frames[static_cast<std::size_t>(f)];
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) {
-        const int i = mesh.F(f, a), j = mesh.F(f, b);
+        const int i = F(f, a), j = F(f, b);
         if (a == b || i == j) continue;
         // Face stiffness A' grad_i . grad_j = (e_i . e_j) / (4 A') = -cot(angle opposite ij) / 2.
         const double v =
@@ -94,8 +97,8 @@ CotanAssembly assemble_cotan_laplacian(const TriMesh& mesh, const std::vector<Fa
       value.push_back(v);
       diag -= v;
       if (faces == 1) out.boundary_vertex[i] = out.boundary_vertex[j] = 1;
-      if (i > j) {
-        edge_sum += (mesh.vertex(i) - mesh.vertex(j)).norm();
+      if (i > j && positions != nullptr) {
+        edge_sum += (positions->row(i) - positions->row(j)).norm();
         ++edges;
       }
     }
@@ -117,7 +120,9 @@ CotanAssembly assemble_cotan_laplacian(const TriMesh& mesh, const std::vector<Fa
 }  // namespace detail
 
 SparseMatrix cotan_laplacian(const TriMesh& mesh) {
-  return detail::assemble_cotan_laplacian(mesh, detail::face_frames(mesh)).L;
+  return detail::assemble_cotan_laplacian(mesh.num_vertices(), mesh.F, detail::face_frames(mesh),
+                                         &mesh.V)
+      .L;
 }
 
 Eigen::VectorXd lumped_mass_diagonal(const TriMesh& mesh) {
@@ -125,6 +130,20 @@ Eigen::VectorXd lumped_mass_diagonal(const TriMesh& mesh) {
   const Eigen::VectorXd A = face_areas(mesh);
   for (int f = 0; f < mesh.num_faces(); ++f)
     for (int k = 0; k < 3; ++k) m[mesh.F(f, k)] += A[f] / 3.0;
+  return m;
+}
+
+SparseMatrix cotan_laplacian(const IntrinsicTriangulation& tri) {
+  return detail::assemble_cotan_laplacian(tri.num_vertices, tri.F,
+                                          detail::intrinsic_face_frames(tri), nullptr)
+      .L;
+}
+
+Eigen::VectorXd lumped_mass_diagonal(const IntrinsicTriangulation& tri) {
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(tri.num_vertices);
+  const std::vector<detail::FaceFrame> frames = detail::intrinsic_face_frames(tri);
+  for (Eigen::Index f = 0; f < tri.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) m[tri.F(f, k)] += frames[static_cast<std::size_t>(f)].area / 3.0;
   return m;
 }
 

@@ -23,6 +23,8 @@
 
 namespace ws {
 
+struct IntrinsicTriangulation;  // geometry/intrinsic_delaunay.h
+
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
 // #V by #V cotan stiffness matrix, convention above.
@@ -31,6 +33,11 @@ SparseMatrix cotan_laplacian(const TriMesh& mesh);
 // #V by #V diagonal lumped mass: each vertex gets one third of the area of its faces.
 SparseMatrix lumped_mass(const TriMesh& mesh);
 Eigen::VectorXd lumped_mass_diagonal(const TriMesh& mesh);
+
+// The same two for an intrinsic triangulation (its faces and edge lengths, the input's
+// vertices): the operators the heat method uses on badly shaped meshes (docs/method.md §2).
+SparseMatrix cotan_laplacian(const IntrinsicTriangulation& tri);
+Eigen::VectorXd lumped_mass_diagonal(const IntrinsicTriangulation& tri);
 
 // Per-face gradient of a piecewise-linear function u (#V): #F by 3.
 Eigen::MatrixX3d face_gradient(const TriMesh& mesh, const Eigen::VectorXd& u);

@@ -6,6 +6,11 @@
 #include <CGAL/Polygon_mesh_processing/detect_features.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Constrained_placement.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Edge_length_cost.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Edge_length_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Midpoint_placement.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
 #include <algorithm>
 #include <array>
@@ -27,6 +32,7 @@ using Point = Kernel::Point_3;
 using SurfaceMesh = CGAL::Surface_mesh<Point>;
 using VertexIndex = SurfaceMesh::Vertex_index;
 namespace PMP = CGAL::Polygon_mesh_processing;
+namespace SMS = CGAL::Surface_mesh_simplification;
 
 // Projects remeshed vertices onto the repaired surface (not onto the previous pass's result), so
 // running the passes one by one does not let the surface drift.
@@ -98,6 +104,27 @@ TriMesh to_tri_mesh(const SurfaceMesh& sm) {
   return out;
 }
 
+// A dense input (far more vertices than the working mesh will have) is first thinned by edge
+// collapses, shortest edge first, each to its midpoint, until no edge is shorter than
+// kPresimplifyEdge * h; constrained edges (boundaries, creases) are never collapsed and their
+// vertices stay where they are. Remeshing then starts from a mesh a few times the working size
+// instead of doing all the collapses in its own slower loop, and its projection onto the
+// repaired (dense) surface removes the midpoints' small offsets (docs/method.md §1).
+constexpr double kPresimplifyEdge = 0.5;
+// ...when the input has more than this many times the working mesh's expected vertex count.
+constexpr double kPresimplifyFactor = 8.0;
+
+void presimplify(SurfaceMesh& sm, SurfaceMesh::Property_map<SurfaceMesh::Edge_index, bool> ecm,
+                 double h) {
+  SMS::Edge_length_stop_predicate<double> stop(kPresimplifyEdge * h);
+  SMS::Constrained_placement<SMS::Midpoint_placement<SurfaceMesh>, decltype(ecm)> placement(ecm);
+  SMS::edge_collapse(sm, stop,
+                     CGAL::parameters::edge_is_constrained_map(ecm)
+                         .get_cost(SMS::Edge_length_cost<SurfaceMesh>())
+                         .get_placement(placement));
+  sm.collect_garbage();
+}
+
 }  // namespace
 
 WorkingMesh make_working_mesh(const TriMesh& repaired, const WorkingMeshOptions& options,
@@ -153,6 +180,16 @@ WorkingMesh make_working_mesh(const TriMesh& repaired, const WorkingMeshOptions&
   if (options.feature_angle < 180.0) PMP::detect_sharp_edges(sm, options.feature_angle, ecm);
   for (auto e : sm.edges())
     if (sm.is_border(e)) ecm[e] = true;
+
+  // Expected working vertex count: area over the area per vertex of an equilateral mesh of edge h
+  // (two triangles of area sqrt(3)/4 h^2 per vertex).
+  const double expected_vertices = surface_area(repaired) / (std::sqrt(3.0) / 2.0 * h * h);
+  if (options.presimplify &&
+      static_cast<double>(repaired.num_vertices()) > kPresimplifyFactor * expected_vertices) {
+    progress.report("simplify", 0.0);
+    presimplify(sm, ecm, h);
+    progress.report("simplify", 1.0);
+  }
 
   const ClosestPointQuery query(repaired);
   const ProjectToRepaired project{&sm, &query, &repaired};

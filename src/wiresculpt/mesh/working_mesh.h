@@ -14,6 +14,9 @@ struct WorkingMeshOptions {
   double resolution = 150.0;
   bool remesh = true;  // false keeps the repaired mesh as it is
   int iterations = 3;  // isotropic remeshing passes
+  // A dense input (over 8 times the expected working vertex count) is thinned by edge collapses
+  // to edges of at least h / 2 before remeshing (docs/method.md §1).
+  bool presimplify = true;
   // Creases: edges whose faces' normals differ by more than this many degrees are kept as
   // constraints (split and collapsed along themselves, never flipped, their vertices not
   // relaxed), so sharp edges such as a cube's stay sharp. 180 keeps no creases.

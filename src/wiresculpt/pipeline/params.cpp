@@ -667,6 +667,9 @@ std::vector<std::string> stage_names(const StageSet& stages) {
 HeatOptions GenerateParams::heat_options() const {
   HeatOptions h;
   h.time_factor = time_factor;
+  // The input itself (no remeshing) gets the intrinsic Delaunay triangulation whatever its
+  // shape; a remeshed working mesh gets it only when badly shaped (docs/method.md §2).
+  if (!model.working.remesh) h.triangulation = HeatTriangulation::kIntrinsicDelaunay;
   return h;
 }
 

@@ -1,0 +1,244 @@
+#include "wiresculpt/geometry/intrinsic_delaunay.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "support/exact_geodesics.h"
+#include "support/models.h"
+#include "support/shapes.h"
+#include "wiresculpt/geometry/heat_geodesics.h"
+#include "wiresculpt/geometry/operators.h"
+#include "wiresculpt/mesh/io.h"
+#include "wiresculpt/mesh/shapes.h"
+#include "wiresculpt/pipeline/model.h"
+
+namespace ws {
+namespace {
+
+double mean_relative_error(const Eigen::VectorXd& d, const Eigen::VectorXd& ref, double min_ref) {
+  double sum = 0.0;
+  int n = 0;
+  for (Eigen::Index i = 0; i < d.size(); ++i) {
+    if (!(ref[i] > min_ref) || !std::isfinite(ref[i])) continue;
+    sum += std::abs(d[i] - ref[i]) / ref[i];
+    ++n;
+  }
+  EXPECT_GT(n, 0);
+  return n > 0 ? sum / n : 0.0;
+}
+
+
+double heat_error(const TriMesh& m, HeatTriangulation tri, int source, const Eigen::VectorXd& ref,
+                  double min_ref) {
+  HeatOptions o;
+  o.triangulation = tri;
+  const HeatGeodesics heat(m, o);
+  EXPECT_EQ(heat.intrinsic(), tri == HeatTriangulation::kIntrinsicDelaunay);
+  const std::vector<int> src = {source};
+  const Eigen::VectorXd d = heat.distance(src);
+  for (Eigen::Index i = 0; i < d.size(); ++i) EXPECT_TRUE(d[i] >= 0.0 && std::isfinite(d[i]));
+  return mean_relative_error(d, ref, min_ref);
+}
+
+// A kite whose diagonal a-b has two obtuse opposite angles: one flip replaces it by c-d, whose
+// intrinsic length is the planar distance between c and d.
+TEST(IntrinsicDelaunay, FlipsANonDelaunayDiagonal) {
+  const TriMesh m = test::make_mesh({{0, 0, 0}, {2, 0, 0}, {1, 0.2, 0}, {1, -0.2, 0}},
+                                    {{0, 1, 2}, {1, 0, 3}});
+  EXPECT_DOUBLE_EQ(non_delaunay_edge_share(m), 1.0);
+  IntrinsicOptions o;
+  o.mollify = 0.0;
+  const IntrinsicTriangulation t = intrinsic_delaunay(m, o);
+  EXPECT_EQ(t.flips, 1);
+  EXPECT_TRUE(t.converged);
+  bool found = false;
+  for (int f = 0; f < 2; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t.F(f, k), b = t.F(f, (k + 1) % 3);
+      EXPECT_FALSE((a == 0 && b == 1) || (a == 1 && b == 0)) << "the old diagonal is still there";
+      if ((a == 2 && b == 3) || (a == 3 && b == 2)) {
+        found = true;
+        EXPECT_NEAR(t.length(f, k), 0.4, 1e-12);
+      }
+    }
+  EXPECT_TRUE(found);
+  EXPECT_GE(min_cotan_weight(t), 0.0);
+  // Same total area, and each new face has the planar area of its triangle (2 * 0.4 / 2 / 2).
+  EXPECT_NEAR(lumped_mass_diagonal(t).sum(), surface_area(m), 1e-12);
+  EXPECT_NEAR(lumped_mass_diagonal(t)[0], 0.2 / 3.0, 1e-12);
+}
+
+// A collinear (zero-area) face: mollification makes every triangle inequality hold with the
+// margin, and the heat method on it stays finite.
+TEST(IntrinsicDelaunay, MollificationOpensDegenerateFaces) {
+  // A unit square split at its bottom edge's midpoint, plus a face with three collinear corners.
+  const TriMesh m = test::make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0, 0}},
+                                    {{0, 4, 3}, {4, 1, 2}, {4, 2, 3}, {0, 1, 4}});
+  const IntrinsicTriangulation t = intrinsic_delaunay(m);
+  // The collinear face has l_j + l_k - l_i = 0, so delta is the whole margin, eps times the mean
+  // input edge length (between 0.5 and sqrt(2) here).
+  EXPECT_GT(t.mollify_delta, IntrinsicOptions{}.mollify * 0.5);
+  EXPECT_LT(t.mollify_delta, IntrinsicOptions{}.mollify * 1.5);
+  for (int f = 0; f < t.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_GT(t.length(f, (k + 1) % 3) + t.length(f, (k + 2) % 3) - t.length(f, k), 0.0);
+  EXPECT_GT(lumped_mass_diagonal(t).minCoeff(), 0.0);
+  HeatOptions o;
+  o.triangulation = HeatTriangulation::kIntrinsicDelaunay;
+  const std::vector<int> src = {3};
+  const Eigen::VectorXd d = HeatGeodesics(m, o).distance(src);
+  EXPECT_TRUE(d.allFinite());
+  EXPECT_EQ(d[3], 0.0);
+  EXPECT_GT(d[2], 0.5);  // 1 exactly; the heat method on five vertices is coarse
+  EXPECT_LT(d[2], 1.5);
+  const SparseMatrix L = cotan_laplacian(t);
+  EXPECT_TRUE(Eigen::MatrixXd(L).allFinite());
+}
+
+// Needles: a sphere tessellated with thousands of slivers (edges split near their ends) and then
+// scrambled by random flips into needles and caps, a quarter of its edges not Delaunay. The intrinsic Delaunay triangulation
+// has only non-negative cotan weights, the area it gives each vertex sums to the surface's, and
+// the heat method on it matches exact geodesics to 1.5% where the plain cotan heat method on the
+// same mesh is an order of magnitude worse.
+class NeedleSphere : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    mesh_ = new TriMesh(
+        test::flipped_mesh(test::needle_mesh(shapes::icosphere(4), 3000, 7, 0.05), 20000, 7));
+    ref_ = new Eigen::VectorXd(test::exact_geodesic_distances(*mesh_, 0));
+  }
+  static void TearDownTestSuite() {
+    delete ref_;
+    delete mesh_;
+  }
+  static TriMesh* mesh_;
+  static Eigen::VectorXd* ref_;
+};
+TriMesh* NeedleSphere::mesh_ = nullptr;
+Eigen::VectorXd* NeedleSphere::ref_ = nullptr;
+
+TEST_F(NeedleSphere, IsBadlyShaped) {
+  EXPECT_GT(non_delaunay_edge_share(*mesh_), 0.1);
+  EXPECT_LT(non_delaunay_edge_share(shapes::icosphere(3)), kAutoIntrinsicShare);
+  // kAuto picks the intrinsic triangulation here, and not on the clean sphere.
+  EXPECT_TRUE(HeatGeodesics(*mesh_).intrinsic());
+  EXPECT_FALSE(HeatGeodesics(shapes::icosphere(3)).intrinsic());
+}
+
+TEST_F(NeedleSphere, FlipsToNonNegativeWeightsKeepingTheArea) {
+  IntrinsicOptions no_mollification;
+  no_mollification.mollify = 0.0;  // which would add a little area
+  const IntrinsicTriangulation t = intrinsic_delaunay(*mesh_, no_mollification);
+  EXPECT_TRUE(t.converged);
+  EXPECT_GT(t.flips, 1000);
+  EXPECT_GE(min_cotan_weight(t), -1e-8);
+  const SparseMatrix L = cotan_laplacian(t);
+  double most_positive_off_diagonal = -1.0;
+  for (int j = 0; j < L.outerSize(); ++j)
+    for (SparseMatrix::InnerIterator it(L, j); it; ++it)
+      if (it.row() != it.col()) most_positive_off_diagonal = std::max(most_positive_off_diagonal, it.value());
+  EXPECT_LE(most_positive_off_diagonal, 1e-8);  // L_ij = -(cot a + cot b) / 2 <= 0
+  const SparseMatrix L0 = cotan_laplacian(*mesh_);
+  double worst_extrinsic = 0.0;
+  for (int j = 0; j < L0.outerSize(); ++j)
+    for (SparseMatrix::InnerIterator it(L0, j); it; ++it)
+      if (it.row() != it.col()) worst_extrinsic = std::max(worst_extrinsic, it.value());
+  EXPECT_GT(worst_extrinsic, 1.0);  // the input's own Laplacian has large negative weights
+  EXPECT_NEAR(lumped_mass_diagonal(t).sum(), surface_area(*mesh_), 1e-9 * surface_area(*mesh_));
+  // The Laplacian still annihilates constants.
+  EXPECT_LT((L * Eigen::VectorXd::Ones(mesh_->num_vertices())).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST_F(NeedleSphere, IntrinsicHeatMatchesExactGeodesicsAndBeatsThePlainMethod) {
+  const double h = HeatGeodesics(*mesh_, {}).mean_edge_length();
+  const double intrinsic =
+      heat_error(*mesh_, HeatTriangulation::kIntrinsicDelaunay, 0, *ref_, 3 * h);
+  const double plain = heat_error(*mesh_, HeatTriangulation::kExtrinsic, 0, *ref_, 3 * h);
+  RecordProperty("intrinsic_err", std::to_string(intrinsic));
+  RecordProperty("plain_err", std::to_string(plain));
+  EXPECT_LT(intrinsic, 0.015);
+  EXPECT_GT(plain, 0.1);  // measured 26%
+  EXPECT_GT(plain, 5.0 * intrinsic);
+}
+
+// The shared models as they are (what `--no-remesh` uses): within 1.5% of exact geodesics with
+// the intrinsic triangulation, from two sources each.
+class IntrinsicSharedModel
+    : public ::testing::TestWithParam<std::pair<const char*, double>> {};
+
+TEST_P(IntrinsicSharedModel, MatchesExactGeodesicsAtLeastAsWellAsThePlainMethod) {
+  const auto [name, bound] = GetParam();
+  WS_REQUIRE_SHARED_MODEL(path, name);
+  const TriMesh m = read_mesh(path).mesh;
+  HeatOptions o;
+  o.triangulation = HeatTriangulation::kIntrinsicDelaunay;
+  const HeatGeodesics heat(m, o);
+  ASSERT_TRUE(heat.intrinsic());
+  o.triangulation = HeatTriangulation::kExtrinsic;
+  const HeatGeodesics plain(m, o);
+  for (int source : {0, m.num_vertices() / 2}) {
+    const Eigen::VectorXd ref = test::exact_geodesic_distances(m, source);
+    const std::vector<int> src = {source};
+    const double err = mean_relative_error(heat.distance(src), ref, 3 * heat.mean_edge_length());
+    const double err_plain =
+        mean_relative_error(plain.distance(src), ref, 3 * heat.mean_edge_length());
+    RecordProperty(std::string("intrinsic_err_src") + std::to_string(source), std::to_string(err));
+    RecordProperty(std::string("plain_err_src") + std::to_string(source), std::to_string(err_plain));
+    EXPECT_LT(err, bound) << name << " source " << source;
+    EXPECT_LT(err, err_plain + 0.002) << name << " source " << source;
+  }
+}
+
+// Bounds: 1.5% on the models of 8k vertices and more; on the coarse ones (under 6k vertices) the
+// error is that of the resolution, not of the triangles' shape (the plain method on the same mesh
+// is no better, measured 1.2-2.6%), so they are held to 3% and to the plain method's error.
+INSTANTIATE_TEST_SUITE_P(
+    Models, IntrinsicSharedModel,
+    ::testing::Values(std::pair{"cat_7949v.obj", 0.015}, std::pair{"blub_fish_10786v.obj", 0.015},
+                      std::pair{"spot_2930v.obj", 0.03}, std::pair{"bunny_closed_3301v.obj", 0.03},
+                      std::pair{"penguin_3362v.obj", 0.03}, std::pair{"torus_genus1_2304v.obj", 0.03}));
+
+// kAuto's measure stays under its threshold on the isotropic working meshes, so the default
+// pipeline keeps the working mesh's own triangles (and its wires as they were); `--no-remesh`
+// asks for the intrinsic triangulation explicitly.
+class AutoTriangulation : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(AutoTriangulation, SeparatesRawModelsFromWorkingMeshes) {
+  WS_REQUIRE_SHARED_MODEL(path, GetParam());
+  ModelOptions o;
+  o.map_input_vertices = false;
+  const Model model = load_model(path, o);
+  const double raw = non_delaunay_edge_share(model.repaired.mesh);
+  const double working = non_delaunay_edge_share(model.working.mesh);
+  RecordProperty("raw_share", std::to_string(raw));
+  RecordProperty("working_share", std::to_string(working));
+  EXPECT_LT(working, kAutoIntrinsicShare) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, AutoTriangulation,
+                         ::testing::Values("spot_2930v.obj", "cat_7949v.obj",
+                                           "skull_genus2_5154v.obj", "torus_genus1_2304v.obj"));
+
+}  // namespace
+}  // namespace ws
+
+namespace ws {
+TEST(TimeExperiment, Sweep) {
+  const char* e = std::getenv("WS_TEXP");
+  if (!e) GTEST_SKIP();
+  const TriMesh m = read_mesh(test::shared_model(e)).mesh;
+  const Eigen::VectorXd ref = test::exact_geodesic_distances(m, 0);
+  for (double tf : {0.25, 0.5, 1.0, 2.0}) {
+    HeatOptions a; a.triangulation = HeatTriangulation::kIntrinsicDelaunay; a.time_factor = tf;
+    const HeatGeodesics hg(m, a);
+    const std::vector<int> src = {0};
+    std::printf("%s m %.2f intrinsic %.4f\n", e, tf, mean_relative_error(hg.distance(src), ref, 3 * hg.mean_edge_length()));
+  }
+}
+}  // namespace ws
