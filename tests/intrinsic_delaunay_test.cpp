@@ -3,8 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <utility>
 #include <vector>
@@ -226,19 +224,4 @@ INSTANTIATE_TEST_SUITE_P(Models, AutoTriangulation,
                                            "skull_genus2_5154v.obj", "torus_genus1_2304v.obj"));
 
 }  // namespace
-}  // namespace ws
-
-namespace ws {
-TEST(TimeExperiment, Sweep) {
-  const char* e = std::getenv("WS_TEXP");
-  if (!e) GTEST_SKIP();
-  const TriMesh m = read_mesh(test::shared_model(e)).mesh;
-  const Eigen::VectorXd ref = test::exact_geodesic_distances(m, 0);
-  for (double tf : {0.25, 0.5, 1.0, 2.0}) {
-    HeatOptions a; a.triangulation = HeatTriangulation::kIntrinsicDelaunay; a.time_factor = tf;
-    const HeatGeodesics hg(m, a);
-    const std::vector<int> src = {0};
-    std::printf("%s m %.2f intrinsic %.4f\n", e, tf, mean_relative_error(hg.distance(src), ref, 3 * hg.mean_edge_length()));
-  }
-}
 }  // namespace ws
