@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <string>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "support/models.h"
 #include "support/shapes.h"
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/geometry/intrinsic_delaunay.h"
 #include "wiresculpt/mesh/io.h"
 #include "wiresculpt/mesh/repair.h"
 
@@ -194,6 +197,34 @@ TEST(WorkingMesh, ReportsProgressPerIterationAndCancels) {
   Progress cancelled;
   cancelled.cancel = &cancel;
   EXPECT_THROW(make_working_mesh(sphere, o, cancelled), Cancelled);
+}
+
+// A dense input (16k vertices for an expected ~1.1k) is thinned by edge collapses before
+// remeshing; the working mesh is the same in what matters as without the thinning: its size and
+// edge length, its vertices on the input surface, its topology, its triangles' quality.
+TEST(WorkingMesh, DenseInputIsThinnedFirstWithTheSameResult) {
+  const TriMesh sphere = test::octa_sphere(6);  // 16386 vertices
+  WorkingMeshOptions o;
+  o.resolution = 30.0;
+  std::vector<std::string> stages;
+  Progress progress;
+  progress.on_progress = [&](std::string_view stage, double) { stages.emplace_back(stage); };
+  const WorkingMesh thinned = make_working_mesh(sphere, o, progress);
+  EXPECT_NE(std::find(stages.begin(), stages.end(), "simplify"), stages.end());
+  o.presimplify = false;
+  const WorkingMesh direct = make_working_mesh(sphere, o);
+  const double h = thinned.target_edge_length;
+  EXPECT_NEAR(thinned.mean_edge_length, h, 0.2 * h);
+  EXPECT_NEAR(thinned.mesh.num_vertices(), direct.mesh.num_vertices(),
+              0.1 * direct.mesh.num_vertices());
+  EXPECT_NEAR(surface_area(thinned.mesh), surface_area(sphere), 0.01 * surface_area(sphere));
+  expect_closed_manifold_like(sphere, thinned.mesh);
+  for (int i = 0; i < thinned.mesh.num_vertices(); ++i) {
+    const double r = thinned.mesh.vertex(i).norm();
+    ASSERT_GT(r, 0.998);
+    ASSERT_LT(r, 1.0 + 1e-9);
+  }
+  EXPECT_LT(non_delaunay_edge_share(thinned.mesh), 0.01);
 }
 
 }  // namespace
