@@ -21,19 +21,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Mean of |d - ref| / ref over the vertices where ref > min_ref (vertices right next to the
-// source are left out: there the relative error of any first-order method is ill-conditioned).
-double mean_relative_error(const Eigen::VectorXd& d, const Eigen::VectorXd& ref, double min_ref) {
-  double sum = 0.0;
-  int n = 0;
-  for (Eigen::Index i = 0; i < d.size(); ++i) {
-    if (!(ref[i] > min_ref) || !std::isfinite(ref[i])) continue;
-    sum += std::abs(d[i] - ref[i]) / ref[i];
-    ++n;
-  }
-  EXPECT_GT(n, 0);
-  return n > 0 ? sum / n : 0.0;
-}
+using test::mean_relative_error;
 
 void expect_valid_distance(const Eigen::VectorXd& d) {
   for (Eigen::Index i = 0; i < d.size(); ++i) {

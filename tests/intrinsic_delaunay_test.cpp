@@ -19,17 +19,7 @@
 namespace ws {
 namespace {
 
-double mean_relative_error(const Eigen::VectorXd& d, const Eigen::VectorXd& ref, double min_ref) {
-  double sum = 0.0;
-  int n = 0;
-  for (Eigen::Index i = 0; i < d.size(); ++i) {
-    if (!(ref[i] > min_ref) || !std::isfinite(ref[i])) continue;
-    sum += std::abs(d[i] - ref[i]) / ref[i];
-    ++n;
-  }
-  EXPECT_GT(n, 0);
-  return n > 0 ? sum / n : 0.0;
-}
+using test::mean_relative_error;
 
 
 double heat_error(const TriMesh& m, HeatTriangulation tri, int source, const Eigen::VectorXd& ref,

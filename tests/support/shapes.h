@@ -185,46 +185,62 @@ inline TriMesh rounded_box(int n, double h, double rho) {
   return make_mesh(V, F);
 }
 
+// A mesh being edited face by face (needle_mesh, flipped_mesh): vertex and face lists and the
+// face on each directed edge.
+struct EditableMesh {
+  std::vector<Vec3> V;
+  std::vector<std::array<int, 3>> F;
+  std::map<std::pair<int, int>, int> face_of;  // directed edge -> face
+  explicit EditableMesh(const TriMesh& base) {
+    for (int i = 0; i < base.num_vertices(); ++i) V.push_back(base.vertex(i));
+    for (int f = 0; f < base.num_faces(); ++f)
+      F.push_back({base.F(f, 0), base.F(f, 1), base.F(f, 2)});
+    for (int f = 0; f < static_cast<int>(F.size()); ++f) attach(f);
+  }
+  void attach(int f) {
+    for (int k = 0; k < 3; ++k) face_of[{F[f][k], F[f][(k + 1) % 3]}] = f;
+  }
+  // The corner of the face across edge a->b that is neither a nor b, and that face; -1 when a->b
+  // has no face on its other side.
+  std::pair<int, int> across(int a, int b) const {
+    const auto it = face_of.find({b, a});
+    if (it == face_of.end()) return {-1, -1};
+    for (int j = 0; j < 3; ++j)
+      if (F[it->second][j] != a && F[it->second][j] != b) return {it->second, F[it->second][j]};
+    return {-1, -1};
+  }
+};
+
 // A mesh full of needles and slivers on the same surface as `base` (a closed, consistently
 // oriented mesh): `splits` times, a random face's random edge is split at a random point of it
-// (uniform in [0.15, 0.85] along the edge) and both faces on the edge are cut from the new
+// (uniform in [t_min, 1 - t_min] along the edge) and both faces on the edge are cut from the new
 // vertex to their opposite corners. New vertices lie on the old edges, so the surface (and its
 // exact geodesics) is the polyhedron `base`, tessellated with triangles that get thinner each
 // time a neighbourhood is split again. Deterministic for a given seed.
 inline TriMesh needle_mesh(const TriMesh& base, int splits, unsigned seed = 1,
                            double t_min = 0.15) {
-  std::vector<Vec3> V;
-  for (int i = 0; i < base.num_vertices(); ++i) V.push_back(base.vertex(i));
-  std::vector<std::array<int, 3>> F;
-  for (int f = 0; f < base.num_faces(); ++f) F.push_back({base.F(f, 0), base.F(f, 1), base.F(f, 2)});
-  std::map<std::pair<int, int>, int> face_of;  // directed edge -> face
-  auto attach = [&](int f) {
-    for (int k = 0; k < 3; ++k) face_of[{F[f][k], F[f][(k + 1) % 3]}] = f;
-  };
-  for (int f = 0; f < static_cast<int>(F.size()); ++f) attach(f);
+  EditableMesh e(base);
+  auto& V = e.V;
+  auto& F = e.F;
   std::mt19937 rng(seed);
   for (int s = 0; s < splits; ++s) {
     const int f = static_cast<int>(rng() % F.size()), k = static_cast<int>(rng() % 3);
     const double t = t_min + (1.0 - 2.0 * t_min) * static_cast<double>(rng() % 1000) / 999.0;
     const int a = F[f][k], b = F[f][(k + 1) % 3], c = F[f][(k + 2) % 3];
-    const auto it = face_of.find({b, a});
-    if (it == face_of.end()) continue;
-    const int g = it->second;
-    int d = -1;
-    for (int j = 0; j < 3; ++j)
-      if (F[g][j] != a && F[g][j] != b) d = F[g][j];
+    const auto [g, d] = e.across(a, b);
+    if (g < 0) continue;
     const int m = static_cast<int>(V.size());
     V.push_back((1.0 - t) * V[a] + t * V[b]);
-    face_of.erase({a, b});
-    face_of.erase({b, a});
+    e.face_of.erase({a, b});
+    e.face_of.erase({b, a});
     F[f] = {a, m, c};
     F.push_back({m, b, c});
     F[g] = {b, m, d};
     F.push_back({m, a, d});
-    attach(f);
-    attach(g);
-    attach(static_cast<int>(F.size()) - 2);
-    attach(static_cast<int>(F.size()) - 1);
+    e.attach(f);
+    e.attach(g);
+    e.attach(static_cast<int>(F.size()) - 2);
+    e.attach(static_cast<int>(F.size()) - 1);
   }
   return make_mesh(V, F);
 }
@@ -237,36 +253,26 @@ inline TriMesh needle_mesh(const TriMesh& base, int splits, unsigned seed = 1,
 // surface moves a little (each flip cuts across the two old faces); exact geodesics are
 // measured on the result itself. Deterministic for a given seed.
 inline TriMesh flipped_mesh(const TriMesh& base, int flips, unsigned seed = 1) {
-  std::vector<Vec3> V;
-  for (int i = 0; i < base.num_vertices(); ++i) V.push_back(base.vertex(i));
-  std::vector<std::array<int, 3>> F;
-  for (int f = 0; f < base.num_faces(); ++f) F.push_back({base.F(f, 0), base.F(f, 1), base.F(f, 2)});
-  std::map<std::pair<int, int>, int> face_of;  // directed edge -> face
-  auto attach = [&](int f) {
-    for (int k = 0; k < 3; ++k) face_of[{F[f][k], F[f][(k + 1) % 3]}] = f;
-  };
+  EditableMesh e(base);
+  auto& V = e.V;
+  auto& F = e.F;
   auto normal = [&](int a, int b, int c) { return (V[b] - V[a]).cross(V[c] - V[a]); };
-  for (int f = 0; f < static_cast<int>(F.size()); ++f) attach(f);
   std::mt19937 rng(seed);
   for (int s = 0; s < flips; ++s) {
     const int f = static_cast<int>(rng() % F.size()), k = static_cast<int>(rng() % 3);
     const int a = F[f][k], b = F[f][(k + 1) % 3], c = F[f][(k + 2) % 3];
-    const auto it = face_of.find({b, a});
-    if (it == face_of.end()) continue;
-    const int g = it->second;
-    int d = -1;
-    for (int j = 0; j < 3; ++j)
-      if (F[g][j] != a && F[g][j] != b) d = F[g][j];
-    if (d == c || face_of.count({c, d}) || face_of.count({d, c})) continue;
+    const auto [g, d] = e.across(a, b);
+    if (g < 0) continue;
+    if (d == c || e.face_of.count({c, d}) || e.face_of.count({d, c})) continue;
     const Vec3 n0 = normal(a, b, c), n1 = normal(b, a, d);
     const Vec3 m0 = normal(c, a, d), m1 = normal(d, b, c);
     if (m0.dot(n0) <= 0 || m0.dot(n1) <= 0 || m1.dot(n0) <= 0 || m1.dot(n1) <= 0) continue;
     for (int x : {f, g})
-      for (int j = 0; j < 3; ++j) face_of.erase({F[x][j], F[x][(j + 1) % 3]});
+      for (int j = 0; j < 3; ++j) e.face_of.erase({F[x][j], F[x][(j + 1) % 3]});
     F[f] = {c, a, d};
     F[g] = {d, b, c};
-    attach(f);
-    attach(g);
+    e.attach(f);
+    e.attach(g);
   }
   return make_mesh(V, F);
 }
