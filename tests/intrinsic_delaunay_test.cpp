@@ -114,9 +114,13 @@ Eigen::VectorXd* NeedleSphere::ref_ = nullptr;
 TEST_F(NeedleSphere, IsBadlyShaped) {
   EXPECT_GT(non_delaunay_edge_share(*mesh_), 0.1);
   EXPECT_LT(non_delaunay_edge_share(shapes::icosphere(3)), kAutoIntrinsicShare);
-  // kAuto picks the intrinsic triangulation here, and not on the clean sphere.
-  EXPECT_TRUE(HeatGeodesics(*mesh_).intrinsic());
-  EXPECT_FALSE(HeatGeodesics(shapes::icosphere(3)).intrinsic());
+  // kAuto picks the intrinsic triangulation here, and not on the clean sphere; the default
+  // (kExtrinsic) never does.
+  HeatOptions o;
+  o.triangulation = HeatTriangulation::kAuto;
+  EXPECT_TRUE(HeatGeodesics(*mesh_, o).intrinsic());
+  EXPECT_FALSE(HeatGeodesics(shapes::icosphere(3), o).intrinsic());
+  EXPECT_FALSE(HeatGeodesics(*mesh_).intrinsic());
 }
 
 TEST_F(NeedleSphere, FlipsToNonNegativeWeightsKeepingTheArea) {

@@ -66,7 +66,10 @@ struct HeatOptions {
   // Average Neumann and Dirichlet heat solutions on meshes with boundary (else Neumann only).
   bool average_boundary_conditions = true;
   SolverBackend backend = default_solver_backend();
-  HeatTriangulation triangulation = HeatTriangulation::kAuto;
+  // kExtrinsic by default, so that a caller gets the mesh's own operators unless it asks; the
+  // pipeline asks (GenerateParams::heat_options: kAuto on a remeshed working mesh,
+  // kIntrinsicDelaunay with --no-remesh).
+  HeatTriangulation triangulation = HeatTriangulation::kExtrinsic;
   // epsilon of the intrinsic mollification (IntrinsicOptions::mollify).
   double mollify = 1e-5;
 };

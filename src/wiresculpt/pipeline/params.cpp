@@ -669,7 +669,8 @@ HeatOptions GenerateParams::heat_options() const {
   h.time_factor = time_factor;
   // The input itself (no remeshing) gets the intrinsic Delaunay triangulation whatever its
   // shape; a remeshed working mesh gets it only when badly shaped (docs/method.md §2).
-  if (!model.working.remesh) h.triangulation = HeatTriangulation::kIntrinsicDelaunay;
+  h.triangulation = model.working.remesh ? HeatTriangulation::kAuto
+                                          : HeatTriangulation::kIntrinsicDelaunay;
   return h;
 }
 
