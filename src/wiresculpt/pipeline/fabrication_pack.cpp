@@ -8,6 +8,8 @@
 #include "wiresculpt/core/files.h"
 #include "wiresculpt/core/format.h"
 #include "wiresculpt/export/curve_files.h"
+#include "wiresculpt/export/drawings.h"
+#include "wiresculpt/fabricate/jig.h"
 #include "wiresculpt/mesh/io.h"
 
 namespace ws {
@@ -77,6 +79,83 @@ std::string steps_md(const BendPlan& plan, const nlohmann::json& report) {
 }
 
 namespace {
+
+// The jig section of report.md: which clip takes which stretch of the wire.
+std::string jig_md(const Jig& jig) {
+  std::ostringstream o;
+  o << "\n## Jig\n\n"
+    << "`jig.stl` holds the wire while you bend and solder it (picture: `jig.svg`): a base plate, "
+    << jig.supports.size() << " posts and on each a clip whose groove ("
+    << fixed_decimals(jig.groove_diameter_mm, 2)
+    << " mm) takes the wire; press the wire in from above and it snaps in. It is in the wire's "
+       "coordinates (the same as `wire.obj` and `tube.stl`); lay it on its plate in the slicer. "
+    << "Volume " << fixed_decimals(jig.volume_mm3 / 1000.0, 1) << " cm³, plate "
+    << fixed_decimals(jig.footprint_mm[0], 0) << " x " << fixed_decimals(jig.footprint_mm[1], 0)
+    << " mm, longest unsupported stretch " << fixed_decimals(jig.largest_span_mm, 1)
+    << " mm (limit " << fixed_decimals(jig.span_limit_mm, 1) << " mm).\n\n";
+  for (const std::string& n : jig.notes) o << "Note: " << n << ".\n\n";
+  o << "Clips in order along the wire (mm of wire from the START mark, as in steps.md):\n\n"
+    << "| clip | at (mm of wire) | holds from | to | position | post height |\n"
+    << "|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < jig.supports.size(); ++i) {
+    const JigSupport& s = jig.supports[i];
+    o << "| J" << i + 1 << " | " << fixed_decimals(s.arc_mm, 1) << " | "
+      << fixed_decimals(s.grip_from_mm, 1) << " | " << fixed_decimals(s.grip_to_mm, 1) << " | "
+      << xyz_mm(s.point_mm) << " | " << fixed_decimals(s.post_height_mm, 1) << " mm |\n";
+  }
+  return o.str();
+}
+
+nlohmann::json jig_json(const Jig& jig, const JigOptions& o) {
+  nlohmann::json supports = nlohmann::json::array();
+  for (const JigSupport& s : jig.supports)
+    supports.push_back({{"arc_mm", s.arc_mm},
+                        {"grip_from_mm", s.grip_from_mm},
+                        {"grip_to_mm", s.grip_to_mm},
+                        {"point_mm", json_vec(s.point_mm)},
+                        {"base_mm", json_vec(s.base_mm)},
+                        {"post_height_mm", s.post_height_mm},
+                        {"post_radius_base_mm", s.post_radius_base_mm},
+                        {"post_radius_top_mm", s.post_radius_top_mm},
+                        {"clearance_mm", s.clearance_mm}});
+  return {{"file", "jig.stl"},
+          {"picture", "jig.svg"},
+          {"supports", supports},
+          {"parts", jig.parts},
+          {"volume_mm3", jig.volume_mm3},
+          {"bounding_box_mm", {{"min", json_vec(jig.box.min)}, {"max", json_vec(jig.box.max)}}},
+          {"plate_mm", {jig.footprint_mm[0], jig.footprint_mm[1]}},
+          {"bed_mm", o.bed_mm},
+          {"fits_bed", jig.fits_bed},
+          {"largest_unsupported_span_mm", jig.largest_span_mm},
+          {"span_limit_mm", jig.span_limit_mm},
+          {"groove_diameter_mm", jig.groove_diameter_mm},
+          {"clearance_mm", o.clearance_mm},
+          {"post_clearance_mm", o.post_clearance_mm},
+          {"up", json_vec(jig.up)},
+          {"triangles", jig.solid.num_faces()},
+          {"notes", jig.notes}};
+}
+
+// jig.svg: the jig's outline with the wire over it (solid where it is in front of the jig), from
+// the design view and from above at three quarters.
+std::string jig_svg(const Jig& jig, const Fabrication& f, const WireFrame& frame,
+                    const std::string& title) {
+  CameraOptions camera;
+  camera.up = frame.up;
+  camera.orthographic = true;
+  Eigen::MatrixX3d all(jig.solid.V.rows() + 2, 3);
+  all << jig.solid.V, f.wire_mm.sample(2);
+  ViewDirection three_quarter{frame.view.azimuth_deg + 35.0, 30.0, "three-quarter"};
+  const DrawingPanel panels[] = {{make_view(frame.view, all, camera), frame.view.name},
+                                 {make_view(three_quarter, all, camera), "from above"}};
+  WireDrawing wire;
+  wire.points = f.wire_mm.sample_by_arc_length(0.5);
+  wire.title = title;
+  wire.notes.push_back(std::to_string(jig.supports.size()) + " clips, longest unsupported stretch " +
+                       fixed_decimals(jig.largest_span_mm, 0) + " mm");
+  return candidate_svg(jig.solid, wire, panels);
+}
 
 std::string report_md(const nlohmann::json& r, const Fabrication& f) {
   std::ostringstream o;
@@ -277,6 +356,16 @@ double model_scale_mm(const BoundingBox& box, const FabricationParams& p, const 
   return (p.height_mm ? *p.height_mm : p.size_mm.value_or(200.0)) / extent;
 }
 
+JigOptions FabricationParams::resolve_jig(double wire_diameter_mm) const {
+  JigOptions o;
+  o.wire_mm = wire_diameter_mm;
+  o.clearance_mm = jig_clearance_mm;
+  o.span_mm = jig_span_mm;
+  o.bed_mm = jig_bed_mm;
+  o.validate();
+  return o;
+}
+
 Paper FabricationParams::resolve_paper() const {
   if (paper == "a4") return Paper::kA4;
   if (paper == "letter") return Paper::kLetter;
@@ -298,7 +387,13 @@ nlohmann::json write_fabrication_pack(const ClosedBSpline& wire, const Fabricati
   }
   const Paper paper = params.resolve_paper();
   const Fabrication f = fabricate_wire(wire, options, progress);
-  const nlohmann::json r = report_json(f, options, params, source);
+  nlohmann::json r = report_json(f, options, params, source);
+  const JigOptions jig_options = params.resolve_jig(options.wire_mm);
+  std::optional<Jig> jig;
+  if (params.jig) {
+    jig = make_jig(f.wire_mm, up_vector(frame.up), jig_options, progress);
+    r["jig"] = jig_json(*jig, jig_options);
+  }
 
   // Everything in memory first.
   progress.report("files", 0.0);
@@ -313,7 +408,8 @@ nlohmann::json write_fabrication_pack(const ClosedBSpline& wire, const Fabricati
                      wire_svg(f.wire_mm, ti.up, ti.front, options.wire_mm, source.label));
   texts.emplace_back("bends.csv", bends_csv(f.bends));
   texts.emplace_back("steps.md", steps_md(f.bends, r));
-  texts.emplace_back("report.md", report_md(r, f));
+  texts.emplace_back("report.md", report_md(r, f) + (jig ? jig_md(*jig) : std::string()));
+  if (jig) texts.emplace_back("jig.svg", jig_svg(*jig, f, frame, "Jig: " + source.label));
   texts.emplace_back("report.json", r.dump(1) + "\n");
   TemplateOptions to;
   to.paper = paper;
@@ -326,6 +422,7 @@ nlohmann::json write_fabrication_pack(const ClosedBSpline& wire, const Fabricati
   prepare_output_dir(dir);
   for (const auto& [name, text] : texts) write_file_atomically(dir / name, text);
   write_stl(dir / "tube.stl", f.tube);
+  if (jig) write_stl(dir / "jig.stl", jig->solid);
   write_obj(dir / "tube.obj", f.tube);
   write_ply(dir / "tube.ply", f.tube);
   write_template_pdf((dir / "template.pdf").string(), ti, to);

@@ -4,7 +4,8 @@
 //
 // Files: wire.obj / wire.ma / wire.usda / wire.svg (the curve, mm), tube.stl / .obj / .ply,
 // report.json (schema wiresculpt.fabrication/1) and report.md, bends.csv and steps.md (the bend
-// list), template.pdf and template_{front,side,top}.svg (1:1). Every file is made in memory first
+// list), template.pdf and template_{front,side,top}.svg (1:1), and unless `jig` is off jig.stl
+// (fabricate/jig.h) with its picture jig.svg. Every file is made in memory first
 // and written atomically, so a cancel or an error leaves no partial file.
 #pragma once
 
@@ -16,6 +17,7 @@
 #include "wiresculpt/core/progress.h"
 #include "wiresculpt/curve/bspline.h"
 #include "wiresculpt/export/templates.h"
+#include "wiresculpt/fabricate/jig.h"
 #include "wiresculpt/features/view.h"
 #include "wiresculpt/pipeline/fabricate.h"
 
@@ -36,11 +38,17 @@ struct FabricationParams {
   int tube_sides = 24;              // "tube-sides"
   bool relax_bends = false;         // "relax-bends"
   double relax_max_move_mm = 0.0;   // "relax-max-move-mm": 0 means 3 x the minimum bend radius
+  bool jig = true;                  // "jig" (--jig / --no-jig): write jig.stl and jig.svg
+  double jig_clearance_mm = 0.2;    // "jig-clearance-mm": groove diameter = wire + this
+  double jig_span_mm = 0.0;         // "jig-span-mm": 0 means by the gauge (fabricate/jig.h)
+  double jig_bed_mm = 220.0;        // "jig-bed-mm": the printer's bed, square
 
   // The library options for a wire whose model has this up direction. Throws OptionError naming
   // the key of a bad or inconsistent option.
   FabricateOptions resolve(const Vec3& up) const;
   Paper resolve_paper() const;
+  // The jig's options for a wire of this diameter. Throws OptionError naming the key.
+  JigOptions resolve_jig(double wire_diameter_mm) const;
 };
 
 // Where the wire came from, for the report.

@@ -458,6 +458,23 @@ std::vector<Entry<FabricationParams>> make_fabrication_table() {
       "How far relax-bends may move the wire, mm (0: 3 x the minimum bend "
       "radius)",
       0.0, 100000.0, [](auto& p) -> auto& { return p.relax_max_move_mm; }));
+  t.push_back(boolean<P>(
+      "jig", "--jig", "fabrication", none,
+      "Write jig.stl, a printable holder for the wire (base plate, posts, snap-in clips)",
+      [](auto& p) -> auto& { return p.jig; }));
+  t.push_back(number<P>(
+      "jig-clearance-mm", "--jig-clearance-mm", "fabrication", none,
+      "Print clearance of the jig's grooves: groove diameter = wire diameter + this, mm", 0.0,
+      2.0, [](auto& p) -> auto& { return p.jig_clearance_mm; }));
+  t.push_back(number<P>(
+      "jig-span-mm", "--jig-span-mm", "fabrication", none,
+      "Longest stretch of wire the jig leaves unsupported, mm (0: 25 x the wire diameter, at "
+      "least 25 mm)",
+      0.0, 100000.0, [](auto& p) -> auto& { return p.jig_span_mm; }));
+  t.push_back(number<P>(
+      "jig-bed-mm", "--jig-bed-mm", "fabrication", none,
+      "Side of the printer's square bed, mm; a larger jig is split into parts", 20.0, 10000.0,
+      [](auto& p) -> auto& { return p.jig_bed_mm; }));
   const P defaults;
   for (auto& e : t) e.info.default_value = e.get(defaults);
   return t;
@@ -570,8 +587,9 @@ nlohmann::json checked_value(const ParamInfo& i, const nlohmann::json& v) {
 
 void validate_params(const GenerateParams& p) { p.validate(); }
 void validate_params(const FabricationParams& p) {
-  p.resolve(Vec3::UnitY());
+  const FabricateOptions o = p.resolve(Vec3::UnitY());
   p.resolve_paper();
+  p.resolve_jig(o.wire_mm);
 }
 
 template <class P>

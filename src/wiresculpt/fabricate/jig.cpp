@@ -1,0 +1,417 @@
+#include "wiresculpt/fabricate/jig.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "wiresculpt/core/error.h"
+#include "wiresculpt/core/format.h"
+#include "wiresculpt/fabricate/solids.h"
+
+namespace ws {
+
+double JigOptions::default_span_mm() const { return std::max(25.0, 25.0 * wire_mm); }
+
+void JigOptions::validate() const {
+  if (!(std::isfinite(wire_mm) && wire_mm > 0.0))
+    throw OptionError("wire-mm", "wire-mm must be positive, got " + format_fixed(wire_mm, 3));
+  if (!(std::isfinite(clearance_mm) && clearance_mm >= 0.0 && clearance_mm <= 2.0))
+    throw OptionError("jig-clearance-mm", "jig-clearance-mm must be in [0, 2], got " +
+                                              format_fixed(clearance_mm, 3));
+  if (!(std::isfinite(span_mm) && span_mm >= 0.0))
+    throw OptionError("jig-span-mm",
+                      "jig-span-mm must be >= 0 (0: by the gauge), got " + format_fixed(span_mm, 3));
+  if (span_mm > 0.0 && span_mm < 4.0 * (wire_mm + clearance_mm) + 8.0)
+    throw OptionError("jig-span-mm", "jig-span-mm (" + format_fixed(span_mm, 1) +
+                                         ") must leave room for the clips: at least " +
+                                         format_fixed(4.0 * (wire_mm + clearance_mm) + 8.0, 1) +
+                                         " mm for this wire");
+  if (!(std::isfinite(bed_mm) && bed_mm >= 20.0))
+    throw OptionError("jig-bed-mm", "jig-bed-mm must be at least 20, got " + format_fixed(bed_mm, 1));
+  if (!(post_clearance_mm >= 0.0 && plate_thickness_mm > 0.0 && segments >= 6))
+    throw OptionError("jig: post clearance, plate thickness or segments out of range");
+}
+
+namespace {
+
+constexpr double kSampleMm = 1.0;     // candidate spacing along the wire
+constexpr double kMaxSlope = 0.5;     // |tangent · up| at a clip: 30° from horizontal
+constexpr double kPostInClip = 0.6;   // how far a post reaches into its clip body
+constexpr double kCutterOver = 1.5;   // the groove cutter runs past the body at each end
+
+// The sizes of a clip for this wire.
+struct ClipShape {
+  double r_wire, r_groove, wall, half_width, bottom, top;
+  explicit ClipShape(const JigOptions& o)
+      : r_wire(0.5 * o.wire_mm),
+        r_groove(0.5 * (o.wire_mm + o.clearance_mm)),
+        wall(std::max(1.2, 0.6 * o.wire_mm)),
+        half_width(r_groove + wall),
+        bottom(-(r_groove + wall)),
+        // The mouth is 0.9 wire diameters wide: the wire snaps past it.
+        top(std::sqrt(std::max(0.0, r_groove * r_groove - std::pow(0.45 * o.wire_mm, 2)))) {}
+};
+
+// Wire samples every kSampleMm: parameter, position, unit tangent, curvature, arc length.
+struct WireSamples {
+  std::vector<double> t, s, kappa;
+  std::vector<Vec3> p, tangent;
+  double length = 0.0;
+};
+
+WireSamples sample_wire(const ClosedBSpline& w) {
+  WireSamples ws;
+  ws.length = w.length();
+  const int n = std::max(16, static_cast<int>(std::ceil(ws.length / kSampleMm)));
+  const Eigen::VectorXd t = w.parameters_by_arc_length(n);
+  for (int i = 0; i < n; ++i) {
+    ws.t.push_back(t[i]);
+    ws.s.push_back(ws.length * i / n);
+    ws.p.push_back(w.evaluate(t[i]));
+    ws.tangent.push_back(w.derivative(t[i], 1).normalized());
+    ws.kappa.push_back(w.curvature(t[i]));
+  }
+  return ws;
+}
+
+double cyclic_gap(double a, double b, double length) {
+  const double d = std::fmod(std::abs(a - b), length);
+  return std::min(d, length - d);
+}
+
+double point_segment(const Vec3& p, const Vec3& a, const Vec3& b, double* u_out = nullptr) {
+  const Vec3 ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double u = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  if (u_out) *u_out = u;
+  return (p - a - u * ab).norm();
+}
+
+// The open direction of a clip at a wire tangent: up, made perpendicular to the tangent.
+Vec3 open_direction(const Vec3& tangent, const Vec3& up) {
+  return (up - up.dot(tangent) * tangent).normalized();
+}
+
+// One support at sample i, with its post and grip, if the wire there can take a clip; the
+// smallest clearance to the rest of the wire is in clearance_mm.
+struct Candidate {
+  bool ok = false;
+  JigSupport support;
+  double grip = 0.0;  // half length of the clip body along the wire
+};
+
+Candidate evaluate_candidate(const WireSamples& w, int i, const Vec3& up, double plate_top,
+                             const ClipShape& clip, const JigOptions& o) {
+  Candidate c;
+  const Vec3 p = w.p[i];
+  const double slope = std::abs(w.tangent[i].dot(up));
+  if (slope > kMaxSlope) return c;
+  const double cos_a = open_direction(w.tangent[i], up).dot(up);
+  const double top_depth = -clip.bottom / cos_a - kPostInClip;  // below the wire's centre
+  const double height = p.dot(up) - top_depth - plate_top;  // above the plate
+  const double r_top = std::min(clip.half_width, 1.2 + 0.01 * height);
+  const double r_base = r_top + 0.3 + 0.015 * height;
+  const double grip = r_top + clip.r_wire + o.post_clearance_mm + 0.5;
+  // Within the grip the clip follows the wire: gentle enough bends, no steep stretch.
+  const int n = static_cast<int>(w.p.size());
+  const int reach = static_cast<int>(std::ceil((grip + kCutterOver) / kSampleMm));
+  for (int k = -reach; k <= reach; ++k) {
+    const int j = ((i + k) % n + n) % n;
+    if (std::abs(w.tangent[j].dot(up)) > kMaxSlope + 0.15) return c;
+    if (w.kappa[j] * (clip.half_width + 0.5) > 0.6) return c;
+  }
+  const Vec3 post_top = p - top_depth * up;
+  const Vec3 post_base = p - (p.dot(up) - plate_top) * up;
+  const Vec3 grip_a = w.p[((i - reach) % n + n) % n], grip_b = w.p[(i + reach) % n];
+  const double body_radius = std::sqrt(2.0) * clip.half_width;
+  double clearance = INFINITY;
+  for (int j = 0; j < n; ++j) {
+    const double gap = cyclic_gap(w.s[j], w.s[i], w.length);
+    if (gap <= grip) continue;
+    double u = 0.0;
+    const double to_axis = point_segment(w.p[j], post_top, post_base, &u);
+    clearance = std::min(clearance, to_axis - (r_top + u * (r_base - r_top)) - clip.r_wire);
+    if (gap > grip + body_radius + o.post_clearance_mm + 1.0)
+      clearance =
+          std::min(clearance, point_segment(w.p[j], grip_a, grip_b) - body_radius - clip.r_wire);
+  }
+  if (clearance < o.post_clearance_mm) return c;
+  c.ok = true;
+  c.grip = grip;
+  JigSupport& s = c.support;
+  s.arc_mm = w.s[i];
+  s.grip_from_mm = std::fmod(w.s[i] - grip + w.length, w.length);
+  s.grip_to_mm = std::fmod(w.s[i] + grip, w.length);
+  s.point_mm = p;
+  s.base_mm = p - (p.dot(up) - plate_top) * up;
+  s.post_height_mm = height;
+  s.post_radius_base_mm = r_base;
+  s.post_radius_top_mm = r_top;
+  s.clearance_mm = clearance;
+  return c;
+}
+
+// The greedy walk from `first`: the farthest candidate within the span each time (the nearest
+// one beyond it when none is within). Returns the chosen sample indices.
+std::vector<int> walk(const std::vector<int>& ok, const WireSamples& w, int first, double span) {
+  std::vector<int> chosen{first};
+  const double L = w.length;
+  const int m = static_cast<int>(ok.size());
+  int at = static_cast<int>(std::find(ok.begin(), ok.end(), first) - ok.begin());
+  double travelled = 0.0;  // from `first` to the last chosen
+  for (;;) {
+    // Candidates after `at`, in order, with their distance from the last chosen.
+    int best = -1;
+    double best_d = 0.0;
+    for (int k = 1; k < m; ++k) {
+      const int idx = ok[(at + k) % m];
+      double d = w.s[idx] - w.s[ok[at]];
+      if (d <= 0.0) d += L;
+      if (travelled + d >= L - 1e-9) break;  // would pass the start again
+      if (d <= span) {
+        best = (at + k) % m, best_d = d;
+      } else {
+        if (best < 0) best = (at + k) % m, best_d = d;
+        break;
+      }
+    }
+    const double to_start = L - travelled;
+    if (to_start <= span || best < 0) break;
+    at = best;
+    travelled += best_d;
+    chosen.push_back(ok[at]);
+  }
+  return chosen;
+}
+
+double largest_gap(const std::vector<int>& chosen, const WireSamples& w) {
+  double g = 0.0;
+  for (size_t k = 0; k < chosen.size(); ++k) {
+    double d = w.s[chosen[(k + 1) % chosen.size()]] - w.s[chosen[k]];
+    if (d <= 0.0) d += w.length;
+    g = std::max(g, d);
+  }
+  return g;
+}
+
+// Meshes. Every builder returns an outward-oriented closed mesh.
+void orient_outward(TriMesh& m) {
+  double v = 0.0;
+  for (int f = 0; f < m.num_faces(); ++f)
+    v += m.vertex(m.F(f, 0)).dot(m.vertex(m.F(f, 1)).cross(m.vertex(m.F(f, 2))));
+  if (v < 0.0) m.F.col(1).swap(m.F.col(2));
+}
+
+// A prism swept along the points `path` with the closed 2D profile `profile` (x along `side`, y
+// along `open`, star-shaped about `centre`), capped at both ends by fans.
+TriMesh sweep(const std::vector<Vec3>& path, const std::vector<Vec3>& side,
+              const std::vector<Vec3>& open, const std::vector<Vec2>& profile, const Vec2& centre) {
+  const int rings = static_cast<int>(path.size()), n = static_cast<int>(profile.size());
+  TriMesh m;
+  m.V.resize(rings * n + 2, 3);
+  for (int r = 0; r < rings; ++r)
+    for (int k = 0; k < n; ++k)
+      m.V.row(r * n + k) =
+          (path[r] + profile[k].x() * side[r] + profile[k].y() * open[r]).transpose();
+  const int c0 = rings * n, c1 = rings * n + 1;
+  m.V.row(c0) = (path.front() + centre.x() * side.front() + centre.y() * open.front()).transpose();
+  m.V.row(c1) = (path.back() + centre.x() * side.back() + centre.y() * open.back()).transpose();
+  std::vector<Eigen::Vector3i> f;
+  for (int r = 0; r + 1 < rings; ++r)
+    for (int k = 0; k < n; ++k) {
+      const int a = r * n + k, b = r * n + (k + 1) % n, c = a + n, d = b + n;
+      f.emplace_back(a, b, d);
+      f.emplace_back(a, d, c);
+    }
+  for (int k = 0; k < n; ++k) {
+    f.emplace_back(c0, (k + 1) % n, k);
+    f.emplace_back(c1, (rings - 1) * n + k, (rings - 1) * n + (k + 1) % n);
+  }
+  m.F.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (size_t i = 0; i < f.size(); ++i) m.F.row(static_cast<Eigen::Index>(i)) = f[i].transpose();
+  orient_outward(m);
+  return m;
+}
+
+// Two unit vectors making a right-handed frame with `axis`.
+void perpendiculars(const Vec3& axis, Vec3& e1, Vec3& e2) {
+  int k = 0;
+  axis.cwiseAbs().minCoeff(&k);
+  e1 = axis.cross(Vec3::Unit(k)).normalized();
+  e2 = axis.cross(e1).normalized();
+}
+
+TriMesh frustum(const Vec3& base, const Vec3& top, double r_base, double r_top, int segments) {
+  const Vec3 axis = (top - base).normalized();
+  Vec3 e1, e2;
+  perpendiculars(axis, e1, e2);
+  std::vector<Vec3> path{base, top}, side{e1, e1}, open{e2, e2};
+  // Profiles scale along the path: sweep a unit circle and scale each ring.
+  std::vector<Vec2> circle;
+  for (int k = 0; k < segments; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / segments;
+    circle.emplace_back(std::cos(a), std::sin(a));
+  }
+  TriMesh m = sweep(path, side, open, circle, Vec2::Zero());
+  for (int k = 0; k < segments; ++k) {
+    m.V.row(k) = (base + r_base * (circle[k].x() * e1 + circle[k].y() * e2)).transpose();
+    m.V.row(segments + k) = (top + r_top * (circle[k].x() * e1 + circle[k].y() * e2)).transpose();
+  }
+  orient_outward(m);
+  return m;
+}
+
+// A box spanned by centre ± half sizes along three orthonormal axes.
+TriMesh box(const Vec3& centre, const Vec3 axes[3], const Vec3& half) {
+  std::vector<Vec3> path{centre - half.z() * axes[2], centre + half.z() * axes[2]};
+  std::vector<Vec3> side{axes[0], axes[0]}, open{axes[1], axes[1]};
+  const std::vector<Vec2> rect{
+      {-half.x(), -half.y()}, {half.x(), -half.y()}, {half.x(), half.y()}, {-half.x(), half.y()}};
+  return sweep(path, side, open, rect, Vec2::Zero());
+}
+
+// The clip at a support: its body (a rectangle swept along the wire) and its groove cutter (a
+// circle of the groove radius swept a little further).
+void clip_meshes(const ClosedBSpline& wire, const WireSamples& w, const JigSupport& s,
+                 double grip, const Vec3& up, const ClipShape& clip, const JigOptions& o,
+                 TriMesh& body, TriMesh& cutter) {
+  auto along = [&](double from, double to, double step) {
+    const int n = std::max(2, static_cast<int>(std::ceil((to - from) / step)) + 1);
+    Eigen::VectorXd t(n);
+    for (int k = 0; k < n; ++k) t[k] = wire.parameter_at_length(from + (to - from) * k / (n - 1));
+    return t;
+  };
+  auto frames = [&](const Eigen::VectorXd& t, std::vector<Vec3>& path, std::vector<Vec3>& side,
+                    std::vector<Vec3>& open) {
+    for (Eigen::Index k = 0; k < t.size(); ++k) {
+      const Vec3 tan = wire.derivative(t[k], 1).normalized();
+      const Vec3 op = open_direction(tan, up);
+      path.push_back(wire.evaluate(t[k]));
+      open.push_back(op);
+      side.push_back(op.cross(tan));
+    }
+  };
+  {
+    std::vector<Vec3> path, side, open;
+    frames(along(s.arc_mm - grip, s.arc_mm + grip, 0.5), path, side, open);
+    const double hw = clip.half_width;
+    const std::vector<Vec2> rect{{-hw, clip.bottom}, {hw, clip.bottom}, {hw, clip.top},
+                                 {-hw, clip.top}};
+    body = sweep(path, side, open, rect, Vec2(0.0, 0.5 * (clip.bottom + clip.top)));
+  }
+  {
+    std::vector<Vec3> path, side, open;
+    frames(along(s.arc_mm - grip - kCutterOver, s.arc_mm + grip + kCutterOver, 0.5), path, side,
+           open);
+    // The polygon's flats at the groove radius, so the groove is at least that wide everywhere.
+    const double r = clip.r_groove / std::cos(std::numbers::pi / o.segments);
+    std::vector<Vec2> circle;
+    for (int k = 0; k < o.segments; ++k) {
+      const double a = 2.0 * std::numbers::pi * (k + 0.5) / o.segments;
+      circle.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    cutter = sweep(path, side, open, circle, Vec2::Zero());
+  }
+}
+
+}  // namespace
+
+Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
+             const Progress& progress) {
+  o.validate();
+  wire.validate();
+  progress.report("jig", 0.0);
+  const Vec3 up = up_in.normalized();
+  const ClipShape clip(o);
+  const WireSamples w = sample_wire(wire);
+  const int n = static_cast<int>(w.p.size());
+  double low = INFINITY;
+  for (const Vec3& p : w.p) low = std::min(low, p.dot(up));
+  const double plate_top = low - clip.r_wire - o.post_clearance_mm;
+
+  Jig jig;
+  jig.up = up;
+  jig.span_limit_mm = o.span();
+  jig.groove_diameter_mm = 2.0 * clip.r_groove;
+  std::vector<Candidate> cand(static_cast<size_t>(n));
+  std::vector<int> ok;
+  for (int i = 0; i < n; ++i) {
+    cand[i] = evaluate_candidate(w, i, up, plate_top, clip, o);
+    if (cand[i].ok) ok.push_back(i);
+  }
+  progress.check_cancel();
+  if (ok.empty())
+    throw SolverError("jig: no place on the wire can take a clip (every stretch is steep, "
+                      "tightly bent, or crowded by other parts of the wire)");
+
+  // Several starts within the first span; the best plan by (largest gap, count).
+  std::vector<int> best;
+  double best_gap = INFINITY;
+  const int starts = 24;
+  for (int k = 0; k < starts; ++k) {
+    const int first = ok[static_cast<size_t>(k) * ok.size() / starts];
+    if (k > 0 && w.s[first] - w.s[ok.front()] > jig.span_limit_mm) break;
+    const std::vector<int> plan = walk(ok, w, first, jig.span_limit_mm);
+    const double gap = largest_gap(plan, w);
+    auto key = [&](double g, size_t count) {
+      return std::make_pair(std::max(g, jig.span_limit_mm), count);
+    };
+    const bool better = key(gap, plan.size()) < key(best_gap, best.size());
+    if (best.empty() || better) best = plan, best_gap = gap;
+  }
+  std::sort(best.begin(), best.end());
+  jig.largest_span_mm = largest_gap(best, w);
+  if (jig.largest_span_mm > jig.span_limit_mm + 1e-9)
+    jig.notes.push_back("the wire could not be supported every " +
+                        format_fixed(jig.span_limit_mm, 0) + " mm: the longest unsupported "
+                        "stretch is " + format_fixed(jig.largest_span_mm, 0) +
+                        " mm (there the wire is steep, tightly bent or crowded)");
+
+  // The solid: each support's post and clip body, less its groove; then all with the plate.
+  std::vector<TriMesh> parts;
+  Vec3 e1, e2;
+  perpendiculars(up, e1, e2);
+  double lo1 = INFINITY, hi1 = -INFINITY, lo2 = INFINITY, hi2 = -INFINITY;
+  for (size_t k = 0; k < best.size(); ++k) {
+    const Candidate& c = cand[best[k]];
+    jig.supports.push_back(c.support);
+    const JigSupport& s = c.support;
+    TriMesh body, cutter;
+    clip_meshes(wire, w, s, c.grip, up, clip, o, body, cutter);
+    const TriMesh post = frustum(s.base_mm - 1.0 * up, s.base_mm + s.post_height_mm * up,
+                                 s.post_radius_base_mm, s.post_radius_top_mm, o.segments);
+    const TriMesh holder[] = {post, body};
+    parts.push_back(solid_difference(solid_union(holder), cutter));
+    {
+      const double r = s.post_radius_base_mm + 3.0;
+      lo1 = std::min(lo1, s.base_mm.dot(e1) - r), hi1 = std::max(hi1, s.base_mm.dot(e1) + r);
+      lo2 = std::min(lo2, s.base_mm.dot(e2) - r), hi2 = std::max(hi2, s.base_mm.dot(e2) + r);
+    }
+    progress.report("jig", 0.8 * (k + 1) / best.size());
+  }
+  const Vec3 axes[3] = {e1, e2, up};
+  const Vec3 centre =
+      0.5 * (lo1 + hi1) * e1 + 0.5 * (lo2 + hi2) * e2 + (plate_top - 0.5 * o.plate_thickness_mm) * up;
+  parts.insert(parts.begin(),
+               box(centre, axes, Vec3(0.5 * (hi1 - lo1), 0.5 * (hi2 - lo2), 0.5 * o.plate_thickness_mm)));
+  jig.footprint_mm[0] = hi1 - lo1;
+  jig.footprint_mm[1] = hi2 - lo2;
+  jig.fits_bed = std::max(jig.footprint_mm[0], jig.footprint_mm[1]) <= o.bed_mm;
+  if (!jig.fits_bed)
+    jig.notes.push_back("the plate (" + format_fixed(jig.footprint_mm[0], 0) + " x " +
+                        format_fixed(jig.footprint_mm[1], 0) + " mm) is larger than the " +
+                        format_fixed(o.bed_mm, 0) +
+                        " mm bed: cut it in the slicer, or print the sculpture smaller");
+  jig.solid = solid_union(parts);
+  progress.report("jig", 0.95);
+  const SolidCheck check = check_solid(jig.solid);
+  if (!check.valid())
+    throw SolverError("jig: the solid came out " + check.problem());
+  jig.volume_mm3 = check.volume;
+  jig.box = bounding_box(jig.solid.V);
+  progress.report("jig", 1.0);
+  return jig;
+}
+
+}  // namespace ws

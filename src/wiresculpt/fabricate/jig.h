@@ -1,0 +1,74 @@
+// The jig (docs/method.md §10): a 3D-printable holder for the wire at its real size, so that a
+// wire that reads from several sides can be bent and soldered against it. A base plate under the
+// sculpture, straight posts rising along the up axis to support points on the wire, and on each
+// post a clip that follows the wire for a short stretch with a groove of the wire's diameter plus
+// a print clearance; the groove's mouth is narrower than the wire, so the wire snaps in. Fabricable
+// wire art is held this way by Tojo, Shamir, Bickel and Umetani ("Fabricable 3D Wire Art",
+// SIGGRAPH 2024); the supports here are chosen on the curve itself:
+// - candidates every 1 mm of wire where the wire is no steeper than 30° from horizontal, bends
+//   gently enough for the clip to follow it, and where the post (a vertical frustum, thicker with
+//   height) and the clip clear every other part of the wire by post_clearance_mm;
+// - a greedy walk along the closed wire picks the farthest candidate within span_mm of the last
+//   support, from several starts, keeping the plan with the shortest largest gap and then the
+//   fewest supports.
+// The solid is (plate ∪ posts ∪ clip bodies) − grooves, made by corefinement (solids.h), so it is
+// one closed, manifold solid without self-intersections. Units: mm, in the wire's coordinates.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "wiresculpt/core/progress.h"
+#include "wiresculpt/curve/bspline.h"
+#include "wiresculpt/mesh/tri_mesh.h"
+
+namespace ws {
+
+struct JigOptions {
+  double wire_mm = 1.628;           // wire diameter, > 0
+  double clearance_mm = 0.2;        // groove diameter = wire_mm + this, >= 0
+  double span_mm = 0.0;             // longest unsupported stretch; 0: default_span_mm()
+  double bed_mm = 220.0;            // the printer's square bed side, > 0
+  double post_clearance_mm = 2.0;   // posts and clips keep this far from the wire's surface
+  double plate_thickness_mm = 3.0;  // the base plate
+  int segments = 16;                // around posts and grooves, >= 6
+
+  // 25 wire diameters, at least 25 mm: stiffer wire spans further between clips.
+  double default_span_mm() const;
+  double span() const { return span_mm > 0.0 ? span_mm : default_span_mm(); }
+  // Throws OptionError naming the params key ("jig-clearance-mm", "jig-span-mm", "jig-bed-mm").
+  void validate() const;
+};
+
+struct JigSupport {
+  double arc_mm = 0.0;        // where the clip's centre holds the wire, arc length from the start
+  double grip_from_mm = 0.0;  // the stretch the clip's groove holds (may wrap past the start:
+  double grip_to_mm = 0.0;    // from > to then)
+  Vec3 point_mm = Vec3::Zero();  // the wire's centre at arc_mm
+  Vec3 base_mm = Vec3::Zero();   // the foot of the post on the plate
+  double post_height_mm = 0.0;
+  double post_radius_base_mm = 0.0, post_radius_top_mm = 0.0;
+  double clearance_mm = 0.0;  // the smallest gap between this post or clip and the wire elsewhere
+};
+
+struct Jig {
+  TriMesh solid;                     // the one solid, outward-oriented
+  std::vector<JigSupport> supports;  // by arc length
+  double largest_span_mm = 0.0;      // the longest arc between consecutive clip centres
+  double span_limit_mm = 0.0;        // the span asked for (or its default)
+  double groove_diameter_mm = 0.0;
+  double volume_mm3 = 0.0;
+  BoundingBox box;
+  Vec3 up = Vec3::UnitY();
+  double footprint_mm[2] = {0.0, 0.0};  // the plate's sides
+  bool fits_bed = false;                // both plate sides within bed_mm
+  int parts = 1;
+  std::vector<std::string> notes;  // what a maker should know (a span that could not be met)
+};
+
+// The jig for a closed wire in mm standing with `up` pointing up. Progress stage "jig". Throws
+// OptionError for bad options, SolverError when a boolean fails.
+Jig make_jig(const ClosedBSpline& wire_mm, const Vec3& up, const JigOptions& options,
+             const Progress& progress = {});
+
+}  // namespace ws

@@ -1,0 +1,166 @@
+#include "wiresculpt/fabricate/solids.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/repair.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/helpers.h>
+
+#include <map>
+#include <vector>
+
+#include "wiresculpt/core/error.h"
+
+namespace ws {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+Mesh to_cgal(const TriMesh& m) {
+  Mesh out;
+  std::vector<Mesh::Vertex_index> v(static_cast<size_t>(m.num_vertices()));
+  for (int i = 0; i < m.num_vertices(); ++i)
+    v[i] = out.add_vertex(Kernel::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2)));
+  for (int f = 0; f < m.num_faces(); ++f)
+    if (out.add_face(v[m.F(f, 0)], v[m.F(f, 1)], v[m.F(f, 2)]) == Mesh::null_face())
+      throw SolverError("solid: face " + std::to_string(f) +
+                        " cannot be added (the mesh is not an oriented manifold)");
+  return out;
+}
+
+TriMesh from_cgal(const Mesh& m) {
+  TriMesh out;
+  out.V.resize(static_cast<Eigen::Index>(m.number_of_vertices()), 3);
+  std::map<Mesh::Vertex_index, int> index;
+  int i = 0;
+  for (Mesh::Vertex_index v : m.vertices()) {
+    const auto& p = m.point(v);
+    out.V.row(i) << p.x(), p.y(), p.z();
+    index[v] = i++;
+  }
+  std::vector<std::array<int, 3>> faces;
+  for (Mesh::Face_index f : m.faces()) {
+    std::array<int, 3> tri{};
+    int k = 0;
+    for (Mesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m)) {
+      if (k == 3) throw SolverError("solid: a boolean left a face that is not a triangle");
+      tri[k++] = index[v];
+    }
+    faces.push_back(tri);
+  }
+  out.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+    out.F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+  return out;
+}
+
+bool boxes_apart(const BoundingBox& a, const BoundingBox& b) {
+  for (int k = 0; k < 3; ++k)
+    if (a.max[k] < b.min[k] || b.max[k] < a.min[k]) return true;
+  return false;
+}
+
+}  // namespace
+
+std::string SolidCheck::problem() const {
+  std::string s;
+  auto add = [&](bool bad, const char* what) {
+    if (!bad) return;
+    if (!s.empty()) s += ", ";
+    s += what;
+  };
+  add(!closed, "not closed");
+  add(!manifold, "not manifold");
+  add(!outward, "not outward-oriented");
+  add(self_intersecting, "self-intersecting");
+  return s;
+}
+
+SolidCheck check_solid(const TriMesh& mesh) {
+  SolidCheck c;
+  if (mesh.num_faces() == 0) return c;
+  Mesh m;
+  try {
+    m = to_cgal(mesh);
+  } catch (const SolverError&) {
+    return c;  // an edge on more than two faces or a flipped face: none of the checks hold
+  }
+  c.closed = CGAL::is_closed(m);
+  std::vector<Mesh::Halfedge_index> pinched;
+  PMP::non_manifold_vertices(m, std::back_inserter(pinched));
+  c.manifold = pinched.empty();
+  c.self_intersecting = PMP::does_self_intersect(m);
+  auto fcc = m.add_property_map<Mesh::Face_index, std::size_t>("f:cc").first;
+  c.components = static_cast<int>(PMP::connected_components(m, fcc));
+  if (c.closed) {
+    c.volume = PMP::volume(m);
+    c.outward = c.volume > 0.0 && PMP::is_outward_oriented(m);
+  }
+  return c;
+}
+
+TriMesh concatenate_meshes(std::span<const TriMesh> parts) {
+  TriMesh out;
+  Eigen::Index nv = 0, nf = 0;
+  for (const TriMesh& p : parts) nv += p.V.rows(), nf += p.F.rows();
+  out.V.resize(nv, 3);
+  out.F.resize(nf, 3);
+  nv = nf = 0;
+  for (const TriMesh& p : parts) {
+    out.V.middleRows(nv, p.V.rows()) = p.V;
+    out.F.middleRows(nf, p.F.rows()) = p.F.array() + static_cast<int>(nv);
+    nv += p.V.rows(), nf += p.F.rows();
+  }
+  return out;
+}
+
+TriMesh solid_union(std::span<const TriMesh> parts) {
+  // Batches of parts with pairwise apart boxes, in order: each batch is one corefinement.
+  std::vector<std::vector<const TriMesh*>> batches;
+  std::vector<std::vector<BoundingBox>> boxes;
+  for (const TriMesh& p : parts) {
+    if (p.num_faces() == 0) continue;
+    const BoundingBox b = bounding_box(p.V);
+    size_t k = 0;
+    for (; k < batches.size(); ++k) {
+      bool apart = true;
+      for (const BoundingBox& o : boxes[k]) apart = apart && boxes_apart(b, o);
+      if (apart) break;
+    }
+    if (k == batches.size()) batches.emplace_back(), boxes.emplace_back();
+    batches[k].push_back(&p);
+    boxes[k].push_back(b);
+  }
+  if (batches.empty()) return {};
+  Mesh acc;
+  for (size_t k = 0; k < batches.size(); ++k) {
+    std::vector<TriMesh> batch;
+    for (const TriMesh* p : batches[k]) batch.push_back(*p);
+    Mesh next = to_cgal(concatenate_meshes(batch));
+    if (k == 0) {
+      acc = std::move(next);
+      continue;
+    }
+    Mesh out;
+    if (!PMP::corefine_and_compute_union(acc, next, out))
+      throw SolverError("solid union: the result would not be a manifold solid");
+    acc = std::move(out);
+  }
+  return from_cgal(acc);
+}
+
+TriMesh solid_difference(const TriMesh& a, const TriMesh& b) {
+  Mesh ma = to_cgal(a), mb = to_cgal(b), out;
+  if (!PMP::corefine_and_compute_difference(ma, mb, out))
+    throw SolverError("solid difference: the result would not be a manifold solid");
+  return from_cgal(out);
+}
+
+}  // namespace ws

@@ -1,0 +1,39 @@
+// Closed triangle meshes as solids: union and difference by corefinement, and the checks a
+// printable solid must pass (closed, outward, free of self-intersections), through CGAL's Polygon
+// Mesh Processing package (Loriot, Rouxel-Labbé, Tournois, Yaz: "Polygon Mesh Processing", CGAL
+// User and Reference Manual, 5.5). CGAL stays inside solids.cpp; this header is all callers see.
+// Inputs must be closed, outward-oriented and free of self-intersections themselves.
+#pragma once
+
+#include <span>
+#include <string>
+
+#include "wiresculpt/mesh/tri_mesh.h"
+
+namespace ws {
+
+struct SolidCheck {
+  bool closed = false;              // no boundary edge (every edge on two faces)
+  bool manifold = false;            // no vertex whose faces form more than one fan
+  bool outward = false;             // normals point out (positive volume)
+  bool self_intersecting = true;    // two faces cross (or touch away from shared elements)
+  int components = 0;               // connected components of faces
+  double volume = 0.0;              // enclosed volume, in the mesh's units cubed
+  bool valid() const { return closed && manifold && outward && !self_intersecting; }
+  std::string problem() const;      // "" when valid, else what is wrong, for messages
+};
+
+// The checks above. An empty mesh is not closed.
+SolidCheck check_solid(const TriMesh& mesh);
+
+// The union of solids. Parts whose bounding boxes are apart are gathered into one mesh without a
+// boolean (they cannot meet), so n disjoint parts cost one corefinement, not n. Throws SolverError
+// when CGAL cannot make a manifold result (for inputs that are not valid solids).
+TriMesh solid_union(std::span<const TriMesh> parts);
+// a minus b. Throws SolverError as solid_union.
+TriMesh solid_difference(const TriMesh& a, const TriMesh& b);
+
+// The meshes side by side in one (vertex and face arrays appended, indices shifted).
+TriMesh concatenate_meshes(std::span<const TriMesh> parts);
+
+}  // namespace ws
