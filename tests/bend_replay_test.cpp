@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "support/bend_replay.h"
@@ -43,7 +44,9 @@ void check_pack(const std::filesystem::path& pack, double bend_limit_deg) {
   double largest = 0.0;
   for (const test::BendRow& r : rows) largest = std::max(largest, r.bend);
   EXPECT_NEAR(largest, b["largest_bend_deg"].get<double>(), 1e-4);
-  if (bend_limit_deg > 0.0) EXPECT_LE(largest, bend_limit_deg + 1e-4);
+  if (bend_limit_deg > 0.0) {
+    EXPECT_LE(largest, bend_limit_deg + 1e-4);
+  }
 
   const Vec3 start = vec(b["start_mm"]), dir = vec(b["start_direction"]),
              nrm = vec(b["start_normal"]);
@@ -67,8 +70,6 @@ void check_pack(const std::filesystem::path& pack, double bend_limit_deg) {
   EXPECT_LE(h.strand_to_curve, kStepsMdFraction * size)
       << "steps.md strand leaves the curve at step " << h.worst_step;
   EXPECT_LE((hand.back() - hand.front()).norm(), kStepsMdFraction * size);
-  RecordProperty("csv_strand_to_curve_mm", std::to_string(d.strand_to_curve));
-  RecordProperty("steps_md_strand_to_curve_mm", std::to_string(h.strand_to_curve));
   std::cout << pack.filename().string() << ": " << rows.size() - 1 << " bends, largest "
             << largest << "°, csv off by " << d.strand_to_curve << " / " << d.curve_to_strand
             << " mm, closes within " << (strand.back() - strand.front()).norm()

@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 
+#include "support/bend_replay.h"
 #include "support/cli.h"
 #include "support/mesh_checks.h"
 #include "support/models.h"
@@ -37,80 +38,7 @@ const std::filesystem::path& generated_dir() {
   return dir;
 }
 
-struct Row {
-  double arc, feed, rotate, bend;
-};
-
-std::vector<Row> read_bends_csv(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "step,arc_mm,feed_mm,rotate_deg,bend_deg");
-  std::vector<Row> rows;
-  while (std::getline(in, line)) {
-    Row r{};
-    int step = 0;
-    char c1, c2, c3, c4;
-    std::istringstream s(line);
-    s >> step >> c1 >> r.arc >> c2 >> r.feed >> c3 >> r.rotate >> c4 >> r.bend;
-    EXPECT_FALSE(s.fail()) << line;
-    EXPECT_EQ(step, static_cast<int>(rows.size()) + 1);
-    rows.push_back(r);
-  }
-  return rows;
-}
-
-Vec3 rotate_about(const Vec3& v, const Vec3& axis, double rad) {
-  return v * std::cos(rad) + axis.cross(v) * std::sin(rad) +
-         axis * axis.dot(v) * (1 - std::cos(rad));
-}
-
-// The documented conventions, implemented here independently of fabricate/bends.cpp: feed along
-// d; turn the reference normal n about d by rotate (right hand); bend d towards n; n follows.
-std::vector<Vec3> replay(const std::vector<Row>& rows, Vec3 p, Vec3 d, Vec3 n) {
-  std::vector<Vec3> pts{p};
-  for (const Row& r : rows) {
-    p += r.feed * d;
-    pts.push_back(p);
-    n = rotate_about(n, d, r.rotate * M_PI / 180.0);
-    const double t = r.bend * M_PI / 180.0;
-    const Vec3 d2 = std::cos(t) * d + std::sin(t) * n;
-    n = -std::sin(t) * d + std::cos(t) * n;
-    d = d2;
-  }
-  return pts;
-}
-
 Vec3 vec(const nlohmann::json& a) { return Vec3(a[0], a[1], a[2]); }
-
-// The polyline of wire.obj (group wire_polyline), in mm.
-Eigen::MatrixX3d obj_polyline(const std::filesystem::path& obj) {
-  std::ifstream in(obj);
-  std::string line;
-  std::vector<Vec3> v;
-  std::vector<int> l;
-  while (std::getline(in, line)) {
-    std::istringstream s(line);
-    std::string tag;
-    s >> tag;
-    if (tag == "v") {
-      Vec3 p;
-      s >> p.x() >> p.y() >> p.z();
-      v.push_back(p);
-    } else if (tag == "l") {  // segments chained: a shared end point is listed once
-      int i;
-      bool first = true;
-      while (s >> i) {
-        if (!(first && !l.empty() && l.back() == i - 1)) l.push_back(i - 1);
-        first = false;
-      }
-    }
-  }
-  Eigen::MatrixX3d out(static_cast<Eigen::Index>(l.size()), 3);
-  for (std::size_t k = 0; k < l.size(); ++k)
-    out.row(static_cast<Eigen::Index>(k)) = v.at(l[k]).transpose();
-  return out;
-}
 
 TEST(CliFabricate, PackIsCompleteAndTheBendListRebuildsTheWire) {
   const std::filesystem::path pack = test::temp_dir("fab_pack");
@@ -133,11 +61,11 @@ TEST(CliFabricate, PackIsCompleteAndTheBendListRebuildsTheWire) {
   EXPECT_NEAR(extent.maxCoeff(), 150.0, 1e-6);
 
   // Replay bends.csv from the start frame alone.
-  const std::vector<Row> rows = read_bends_csv(pack / "bends.csv");
+  const std::vector<test::BendRow> rows = test::parse_bends_csv(slurp(pack / "bends.csv"));
   ASSERT_GT(rows.size(), 10u);
   EXPECT_EQ(static_cast<int>(rows.size()), rep["bends"]["count"].get<int>() + 1);
   double feeds = 0.0;
-  for (const Row& row : rows) {
+  for (const test::BendRow& row : rows) {
     feeds += row.feed;
     EXPECT_GE(row.bend, 0.0);
     EXPECT_LT(row.bend, 180.0);
@@ -147,10 +75,10 @@ TEST(CliFabricate, PackIsCompleteAndTheBendListRebuildsTheWire) {
   EXPECT_NEAR(feeds, L, 0.005 * L) << "the feeds must add up to the wire length";
   const auto& b = rep["bends"];
   const std::vector<Vec3> pts =
-      replay(rows, vec(b["start_mm"]), vec(b["start_direction"]), vec(b["start_normal"]));
+      test::replay_rows(rows, vec(b["start_mm"]), vec(b["start_direction"]), vec(b["start_normal"]));
   // Every rebuilt point near the wire (its polyline in wire.obj, 0.5 mm steps), and the replay
   // closes.
-  const Eigen::MatrixX3d wire = obj_polyline(pack / "wire.obj");
+  const Eigen::MatrixX3d wire = test::read_obj_polyline(pack / "wire.obj");
   ASSERT_GT(wire.rows(), 100);
   const double size = extent.maxCoeff();
   double worst = 0.0;
@@ -205,7 +133,7 @@ TEST(CliFabricate, MaxBendAndLetterPaperAndHeight) {
                               " --height-mm 120 --wire-mm 1 --max-bend-deg 12 --paper letter "
                               "--allowance-mm 35 --progress none");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const Row& row : read_bends_csv(pack / "bends.csv")) EXPECT_LE(row.bend, 12.0 + 1e-6);
+  for (const test::BendRow& row : test::parse_bends_csv(slurp(pack / "bends.csv"))) EXPECT_LE(row.bend, 12.0 + 1e-6);
   const nlohmann::json rep = nlohmann::json::parse(slurp(pack / "report.json"));
   EXPECT_EQ(rep["size"]["kind"], "height");
   EXPECT_NEAR(rep["size"]["extent_mm"][1].get<double>(), 120.0, 1e-6);  // spot is y-up

@@ -273,7 +273,7 @@ TriMesh box(const Vec3& centre, const Vec3 axes[3], const Vec3& half) {
 
 // The clip at a support: its body (a rectangle swept along the wire) and its groove cutter (a
 // circle of the groove radius swept a little further).
-void clip_meshes(const ClosedBSpline& wire, const WireSamples& w, const JigSupport& s,
+void clip_meshes(const ClosedBSpline& wire, const JigSupport& s,
                  double grip, const Vec3& up, const ClipShape& clip, const JigOptions& o,
                  TriMesh& body, TriMesh& cutter) {
   auto along = [&](double from, double to, double step) {
@@ -378,7 +378,7 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
     jig.supports.push_back(c.support);
     const JigSupport& s = c.support;
     TriMesh body, cutter;
-    clip_meshes(wire, w, s, c.grip, up, clip, o, body, cutter);
+    clip_meshes(wire, s, c.grip, up, clip, o, body, cutter);
     const TriMesh post = frustum(s.base_mm - 1.0 * up, s.base_mm + s.post_height_mm * up,
                                  s.post_radius_base_mm, s.post_radius_top_mm, o.segments);
     const TriMesh holder[] = {post, body};

@@ -1,0 +1,251 @@
+// The jig (fabricate/jig.h) on procedural wires and in a pack made from the bundled model: one
+// closed, manifold solid without self-intersections (read back from jig.stl), grooves on the
+// wire's centre line, posts and clips clear of the rest of the wire, no unsupported stretch over
+// the span, and bad options refused with their key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "support/cli.h"
+#include "support/mesh_checks.h"
+#include "support/models.h"
+#include "wiresculpt/core/error.h"
+#include "wiresculpt/export/curve_readers.h"
+#include "wiresculpt/fabricate/jig.h"
+#include "wiresculpt/fabricate/solids.h"
+#include "wiresculpt/mesh/closest_point.h"
+#include "wiresculpt/mesh/io.h"
+#include "wiresculpt/pipeline/params.h"
+
+namespace ws {
+namespace {
+
+using test::quoted;
+using test::run_cli;
+using test::slurp;
+
+// STL lists each triangle's corners; the same corner is written with the same bits each time.
+TriMesh weld(const TriMesh& m) {
+  std::map<std::array<double, 3>, int> index;
+  TriMesh out;
+  std::vector<Vec3> v;
+  out.F.resize(m.F.rows(), 3);
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 p = m.vertex(m.F(f, k));
+      const auto [it, added] = index.try_emplace({p.x(), p.y(), p.z()}, static_cast<int>(v.size()));
+      if (added) v.push_back(p);
+      out.F(f, k) = it->second;
+    }
+  out.V.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (size_t i = 0; i < v.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  return out;
+}
+
+bool in_stretch(double s, double from, double to, double margin, double length) {
+  from -= margin, to += margin;
+  auto wrap = [&](double a) { return std::fmod(std::fmod(a, length) + length, length); };
+  const double a = wrap(s - from), span = wrap(to - from);
+  return margin * 2.0 + 1.0 >= length || a <= span;
+}
+
+struct Grip {
+  double from, to;
+};
+
+// Checks a jig against its wire: the solid, the grooves, the clearances and the spans.
+void check_jig(const TriMesh& solid, const ClosedBSpline& wire, const std::vector<Grip>& grips,
+               const std::vector<double>& arcs, double wire_mm, double clearance_mm,
+               double span_mm, double post_clearance_mm) {
+  const SolidCheck c = check_solid(solid);
+  EXPECT_TRUE(c.valid()) << c.problem();
+  EXPECT_EQ(c.components, 1);
+  std::string why;
+  EXPECT_TRUE(test::is_oriented_manifold(solid, &why)) << why;
+  EXPECT_EQ(test::count_boundary_edges(solid), 0);
+  EXPECT_GT(test::signed_volume(solid), 0.0);
+
+  const double L = wire.length();
+  ASSERT_FALSE(arcs.empty());
+  double largest = 0.0;
+  for (size_t k = 0; k < arcs.size(); ++k) {
+    double d = arcs[(k + 1) % arcs.size()] - arcs[k];
+    if (d <= 0.0) d += L;
+    largest = std::max(largest, d);
+  }
+  EXPECT_LE(largest, span_mm + 1e-6);
+
+  const ClosestPointQuery query(solid);
+  const double r_wire = 0.5 * wire_mm, r_groove = 0.5 * (wire_mm + clearance_mm);
+  const Eigen::MatrixX3d pts = wire.sample_by_arc_length(0.25);
+  const int n = static_cast<int>(pts.rows());
+  int in_grooves = 0;
+  double worst_clear = INFINITY;
+  for (int i = 0; i < n; ++i) {
+    const double s = L * i / n;
+    const Vec3 p = pts.row(i).transpose();
+    const double dist = (position(solid, query.closest(p)) - p).norm();
+    bool gripped = false, near_clip = false;
+    for (const Grip& g : grips) {
+      gripped = gripped || in_stretch(s, g.from, g.to, -0.5, L);  // half a mm inside the ends
+      near_clip = near_clip || in_stretch(s, g.from, g.to, 10.0, L);
+    }
+    if (gripped) {
+      // In a groove: the centre line is the groove's axis, within half the clearance.
+      EXPECT_NEAR(dist, r_groove, 0.5 * clearance_mm + 0.02) << "at " << s << " mm of wire";
+      EXPECT_GT(dist, r_wire) << "the wire cuts into the groove at " << s << " mm";
+      ++in_grooves;
+    } else if (!near_clip) {
+      worst_clear = std::min(worst_clear, dist - r_wire);
+    }
+  }
+  EXPECT_GT(in_grooves, 0);
+  EXPECT_GE(worst_clear, post_clearance_mm - 0.05) << "a post or clip crowds the wire";
+}
+
+ClosedBSpline torus_knot(double scale) {
+  const int samples = 90;
+  Eigen::MatrixX3d P(samples, 3);
+  for (int i = 0; i < samples; ++i) {
+    const double t = 2.0 * M_PI * i / samples, rr = 40.0 + 15.0 * std::cos(3 * t);
+    P.row(i) << scale * rr * std::cos(2 * t), scale * rr * std::sin(2 * t),
+        scale * 15.0 * std::sin(3 * t);
+  }
+  return make_closed_bspline(P);
+}
+
+TEST(Jig, TorusKnotStandingOnItsSideAndFlat) {
+  const ClosedBSpline knot = torus_knot(1.0);
+  const Vec3 ups[] = {Vec3::UnitZ(), Vec3::UnitY()};
+  for (const Vec3& up : ups) {
+    SCOPED_TRACE("up " + std::to_string(up.y()));
+    JigOptions o;
+    o.wire_mm = 1.628;
+    const Jig jig = make_jig(knot, up, o);
+    std::vector<Grip> grips;
+    std::vector<double> arcs;
+    for (const JigSupport& s : jig.supports) {
+      grips.push_back({s.grip_from_mm, s.grip_to_mm});
+      arcs.push_back(s.arc_mm);
+      EXPECT_GE(s.clearance_mm, o.post_clearance_mm);
+      EXPECT_GT(s.post_radius_base_mm, s.post_radius_top_mm);
+    }
+    EXPECT_NEAR(jig.largest_span_mm, [&] {
+      double g = 0.0;
+      for (size_t k = 0; k < arcs.size(); ++k)
+        g = std::max(g, std::fmod(arcs[(k + 1) % arcs.size()] - arcs[k] + knot.length(),
+                                  knot.length()));
+      return g;
+    }(), 1e-9);
+    check_jig(jig.solid, knot, grips, arcs, o.wire_mm, o.clearance_mm, o.span(),
+              o.post_clearance_mm);
+    // Taller posts are thicker.
+    const auto [lo, hi] = std::minmax_element(
+        jig.supports.begin(), jig.supports.end(),
+        [](const JigSupport& a, const JigSupport& b) { return a.post_height_mm < b.post_height_mm; });
+    if (hi->post_height_mm > lo->post_height_mm + 10.0) {
+      EXPECT_GT(hi->post_radius_base_mm, lo->post_radius_base_mm);
+    }
+    EXPECT_GT(jig.volume_mm3, 0.0);
+  }
+}
+
+TEST(Jig, PackHasAJigThatHoldsItsWire) {
+  const std::filesystem::path d = test::temp_dir("jig_pack");
+  auto r = run_cli("generate " + quoted(test::bundled_spot()) + " -o " + quoted(d / "gen") +
+                   " --resolution 60 -M 3 -K 2 --max-sites 8 --progress none -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_cli("fabricate " + quoted(d / "gen") + " -o " + quoted(d / "pack") +
+              " --size-mm 150 --jig-span-mm 35 --progress none");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json rep = nlohmann::json::parse(slurp(d / "pack" / "report.json"));
+  ASSERT_TRUE(rep.contains("jig"));
+  const auto& j = rep["jig"];
+  std::vector<Grip> grips;
+  std::vector<double> arcs;
+  for (const auto& s : j["supports"]) {
+    grips.push_back({s["grip_from_mm"].get<double>(), s["grip_to_mm"].get<double>()});
+    arcs.push_back(s["arc_mm"].get<double>());
+  }
+  EXPECT_LE(j["largest_unsupported_span_mm"].get<double>(), 35.0);
+  EXPECT_EQ(j["span_limit_mm"].get<double>(), 35.0);
+  // The wire as the pack's curve file has it (the same spline the jig was made for).
+  const std::string md = slurp(d / "pack" / "report.md");
+  EXPECT_NE(md.find("| J1 |"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(d / "pack" / "jig.svg"));
+  const TriMesh solid = weld(read_mesh(d / "pack" / "jig.stl").mesh);
+  EXPECT_NEAR(test::signed_volume(solid), j["volume_mm3"].get<double>(),
+              1e-3 * j["volume_mm3"].get<double>());
+  const ClosedBSpline wire = read_curve_file(d / "pack" / "wire.obj").spline;
+  check_jig(solid, wire, grips, arcs, rep["wire"]["diameter_mm"].get<double>(),
+            j["clearance_mm"].get<double>(), 35.0, j["post_clearance_mm"].get<double>());
+  const SolidCheck c = check_solid(solid);
+  EXPECT_TRUE(c.valid()) << c.problem();
+  EXPECT_EQ(c.components, 1);
+  // No jig with --no-jig.
+  r = run_cli("fabricate " + quoted(d / "gen") + " -o " + quoted(d / "nojig") +
+              " --no-jig --progress none");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "nojig" / "jig.stl"));
+  EXPECT_FALSE(nlohmann::json::parse(slurp(d / "nojig" / "report.json")).contains("jig"));
+  // Bad options name their key.
+  for (const char* bad : {"--jig-span-mm 3", "--jig-clearance-mm 5", "--jig-bed-mm 1"}) {
+    r = run_cli("fabricate " + quoted(d / "gen") + " -o " + quoted(d / "bad") + " " + bad +
+                " --progress none");
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find(' '))),
+              std::string::npos)
+        << bad << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(d / "bad"));
+  }
+  std::filesystem::remove_all(d);
+}
+
+TEST(Jig, BadOptionsAreOptionErrorsNamingTheirKey) {
+  FabricationParams p;
+  const std::pair<const char*, nlohmann::json> cases[] = {
+      {"jig-span-mm", 3.0}, {"jig-clearance-mm", -1.0}, {"jig-bed-mm", 5.0}, {"jig", 3}};
+  for (const auto& [key, value] : cases) {
+    try {
+      set_params(p, {{key, value}});
+      ADD_FAILURE() << key << " = " << value.dump() << " was taken";
+    } catch (const OptionError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+    }
+  }
+  JigOptions o;
+  o.span_mm = 2.0;
+  EXPECT_THROW(o.validate(), OptionError);
+}
+
+TEST(Solids, UnionAndDifferenceOfBoxesAreValidSolids) {
+  auto cube = [](const Vec3& lo, double side) {
+    TriMesh m;
+    m.V.resize(8, 3);
+    for (int i = 0; i < 8; ++i)
+      m.V.row(i) = (lo + side * Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1)).transpose();
+    m.F.resize(12, 3);
+    m.F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4,
+        6, 1, 3, 5, 3, 7, 5;
+    return m;
+  };
+  const TriMesh a = cube(Vec3::Zero(), 2.0), b = cube(Vec3(1, 1, 1), 2.0),
+                far = cube(Vec3(10, 0, 0), 1.0);
+  ASSERT_TRUE(check_solid(a).valid()) << check_solid(a).problem();
+  const TriMesh parts[] = {a, b, far};
+  const SolidCheck u = check_solid(solid_union(parts));
+  EXPECT_TRUE(u.valid()) << u.problem();
+  EXPECT_NEAR(u.volume, 8.0 + 8.0 - 1.0 + 1.0, 1e-9);
+  EXPECT_EQ(u.components, 2);
+  const SolidCheck d = check_solid(solid_difference(a, b));
+  EXPECT_TRUE(d.valid()) << d.problem();
+  EXPECT_NEAR(d.volume, 7.0, 1e-9);
+  // Two overlapping cubes side by side without a boolean: self-intersecting.
+  const TriMesh both[] = {a, b};
+  EXPECT_TRUE(check_solid(concatenate_meshes(both)).self_intersecting);
+}
+
+}  // namespace
+}  // namespace ws
