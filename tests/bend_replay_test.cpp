@@ -27,10 +27,15 @@ Vec3 vec(const nlohmann::json& a) { return Vec3(a[0], a[1], a[2]); }
 // The distance from wire.obj's polyline (0.5 mm steps) to the spline is below 0.02 mm for the
 // bend radii a wire takes, so the check allows that much on top of the tolerance.
 constexpr double kPolylineSlack = 0.02;
-// steps.md rounds feeds to 0.1 mm and angles to 1°: each rounding tilts the rest of the strand, so
-// the hand-made strand can stray by more than the tolerance. docs/fabricate.md states the bound
-// checked here: within 2% of the sculpture's size, and closing within 2% of it.
-constexpr double kStepsMdFraction = 0.02;
+// steps.md rounds feeds to 0.1 mm and angles to 1°, choosing each rounded figure from where the
+// rounded strand is (fabricate/bends.h round_bends). docs/fabricate.md states the bound checked
+// here: the strand bent by steps.md stays within the tolerance + 0.1 mm + 1% of the longest feed
+// of the curve, and closes within that.
+double steps_md_bound(double tol, const std::vector<test::BendRow>& rows) {
+  double longest = 0.0;
+  for (const test::BendRow& r : rows) longest = std::max(longest, r.feed);
+  return tol + 0.1 + 0.01 * longest;
+}
 
 // Checks one pack folder: bends.csv replayed within the tolerance, steps.md within its bound.
 void check_pack(const std::filesystem::path& pack, double bend_limit_deg) {
@@ -62,19 +67,20 @@ void check_pack(const std::filesystem::path& pack, double bend_limit_deg) {
             b["max_deviation_mm"].get<double>() + kPolylineSlack);
   EXPECT_LE((strand.back() - strand.front()).norm(), tol) << "bends.csv does not close";
 
-  const double size = vec(rep["size"]["extent_mm"]).maxCoeff();
   const std::vector<test::BendRow> md = test::parse_steps_md(slurp(pack / "steps.md"));
   ASSERT_EQ(md.size(), rows.size());
   const std::vector<Vec3> hand = test::replay_rows(md, start, dir, nrm);
   const test::ReplayDistance h = test::replay_distance(hand, wire);
-  EXPECT_LE(h.strand_to_curve, kStepsMdFraction * size)
-      << "steps.md strand leaves the curve at step " << h.worst_step;
-  EXPECT_LE((hand.back() - hand.front()).norm(), kStepsMdFraction * size);
+  const double bound = steps_md_bound(tol, md);
+  EXPECT_LE(h.strand_to_curve, bound) << "steps.md strand leaves the curve at step "
+                                      << h.worst_step;
+  EXPECT_LE(h.curve_to_strand, bound);
+  EXPECT_LE((hand.back() - hand.front()).norm(), bound);
   std::cout << pack.filename().string() << ": " << rows.size() - 1 << " bends, largest "
             << largest << "°, csv off by " << d.strand_to_curve << " / " << d.curve_to_strand
             << " mm, closes within " << (strand.back() - strand.front()).norm()
             << " mm; steps.md off by " << h.strand_to_curve << " mm, closes within "
-            << (hand.back() - hand.front()).norm() << " mm (size " << size << " mm)\n";
+            << (hand.back() - hand.front()).norm() << " mm (bound " << bound << " mm)\n";
 }
 
 // Every shared model: generated once (quick settings), its best candidate fabricated at the

@@ -25,6 +25,7 @@ namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr int kDeviationSamples = 16;  // per piece, plus kSamplesPerSpan per span it covers
 constexpr int kSamplesPerSpan = 8;
+constexpr int kSegmentSamples = 16;  // points per segment for its distance to the curve
 
 double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
@@ -47,6 +48,22 @@ Vec3 any_perpendicular(const Vec3& d) {
 // v (⊥ d) turned about the unit axis d by phi radians, right-hand rule.
 Vec3 rotate_about(const Vec3& v, const Vec3& d, double phi) {
   return std::cos(phi) * v + std::sin(phi) * d.cross(v);
+}
+
+// The two-sided distance between a curve piece (the polyline of its samples c) and its segment
+// a b: the largest distance from a curve sample to the segment, and from a point of the segment
+// (its ends, the polygon's vertices, included) to the piece.
+double piece_deviation(const std::vector<Vec3>& c, const Vec3& a, const Vec3& b) {
+  double dev = 0.0;
+  for (const Vec3& q : c) dev = std::max(dev, point_segment_distance(q, a, b));
+  for (int i = 0; i <= kSegmentSamples; ++i) {
+    const Vec3 q = a + (b - a) * (static_cast<double>(i) / kSegmentSamples);
+    double nearest = INFINITY;
+    for (size_t j = 0; j + 1 < c.size(); ++j)
+      nearest = std::min(nearest, point_segment_distance(q, c[j], c[j + 1]));
+    dev = std::max(dev, nearest);
+  }
+  return dev;
 }
 
 struct Polygon {
@@ -78,17 +95,15 @@ Polygon build_polygon(const ClosedBSpline& s, const std::vector<double>& t) {
     p.V.row(k) = (on_curve[k] + offset).transpose();
   }
   p.deviation.resize(static_cast<size_t>(m));
+  std::vector<Vec3> c;
   for (int k = 0; k < m; ++k) {
     const Vec3 a = p.V.row(k).transpose(), b = p.V.row((k + 1) % m).transpose();
     const double t0 = t_at(k), t1 = t_at(k + 1);
-    double dev = 0.0;
     const int samples =
         kDeviationSamples + static_cast<int>(std::ceil(kSamplesPerSpan * (t1 - t0)));
-    for (int j = 0; j <= samples; ++j) {
-      const Vec3 c = s.evaluate(t0 + (t1 - t0) * j / samples);
-      dev = std::max(dev, point_segment_distance(c, a, b));
-    }
-    p.deviation[k] = dev;
+    c.resize(static_cast<size_t>(samples) + 1);
+    for (int j = 0; j <= samples; ++j) c[j] = s.evaluate(t0 + (t1 - t0) * j / samples);
+    p.deviation[k] = piece_deviation(c, a, b);
   }
   p.turn.resize(static_cast<size_t>(m));
   for (int k = 0; k < m; ++k) {
@@ -170,17 +185,21 @@ BendPlan plan_bends(const ClosedBSpline& mm, const BendOptions& options) {
     plan.start_normal = b.norm() > 1e-12 ? Vec3(b.normalized()) : any_perpendicular(dir[0]);
   }
 
-  // The angles are measured from the frame the replay will have (not the ideal directions), so
-  // rounding does not accumulate along the steps.
-  Vec3 d = plan.start_direction, nrm = plan.start_normal;
+  // Each step's angles are measured from the polygon's own directions: the feed direction d is
+  // the polygon's edge, and the reference normal n is carried by the bend convention but made
+  // perpendicular to d again after every step, so rounding cannot grow along the steps and
+  // bend_deg is the polygon's real turn.
+  Vec3 nrm = plan.start_normal;
   double arc = 0.0;
   for (int k = 1; k < m; ++k) {
     arc += mm.length(t[k - 1], t[k]);
-    const Vec3 target = dir[k];
+    const Vec3 d = dir[k - 1], target = dir[k];
+    nrm = (nrm - nrm.dot(d) * d).normalized();
     const double theta = angle_between(d, target);
     Vec3 b = target - target.dot(d) * d;
     double phi = 0.0;
-    if (b.norm() > 1e-12) {
+    // Step 1 bends towards start_normal by definition: no turn.
+    if (k > 1 && b.norm() > 1e-12) {
       b.normalize();
       phi = std::atan2(d.dot(nrm.cross(b)), nrm.dot(b));
       if (phi <= -std::numbers::pi) phi = std::numbers::pi;  // the range is (−180, 180]
@@ -193,11 +212,9 @@ BendPlan plan_bends(const ClosedBSpline& mm, const BendOptions& options) {
     step.bend_deg = theta * kDeg;
     plan.steps.push_back(step);
     plan.max_bend_achieved_deg = std::max(plan.max_bend_achieved_deg, step.bend_deg);
-    // Advance the frame exactly as replay_bends does.
+    // The normal after the bend, as the replay carries it.
     const Vec3 nr = rotate_about(nrm, d, phi);
-    const Vec3 d_new = std::cos(theta) * d + std::sin(theta) * nr;
     nrm = -std::sin(theta) * d + std::cos(theta) * nr;
-    d = d_new;
   }
   plan.final_feed_mm = feed[m - 1];
   plan.closing_angle_deg = angle_between(dir[m - 1], dir[0]) * kDeg;
@@ -224,10 +241,60 @@ Eigen::MatrixX3d replay_bends(const BendPlan& plan) {
     const Vec3 nr = rotate_about(nrm, d, phi);
     const Vec3 d_new = std::cos(theta) * d + std::sin(theta) * nr;
     nrm = -std::sin(theta) * d + std::cos(theta) * nr;
-    d = d_new;
+    d = d_new.normalized();  // kept orthonormal, so that rounding does not grow
+    nrm = (nrm - nrm.dot(d) * d).normalized();
   }
   p += plan.final_feed_mm * d;
   out.row(steps + 1) = p.transpose();
+  return out;
+}
+
+}  // namespace ws
+
+namespace ws {
+
+namespace {
+
+double round_to(double v, double step) { return std::round(v / step) * step + 0.0; }
+
+}  // namespace
+
+RoundedBends round_bends(const BendPlan& plan, double feed_step_mm, double angle_step_deg) {
+  if (!(feed_step_mm > 0.0 && angle_step_deg > 0.0))
+    throw OptionError("bends: rounding steps must be positive");
+  const Eigen::Index m = plan.vertices.rows();
+  auto vertex = [&](Eigen::Index k) -> Vec3 { return plan.vertices.row(k % m).transpose(); };
+  RoundedBends out;
+  Vec3 p = plan.start_mm, d = plan.start_direction.normalized();
+  Vec3 nrm = (plan.start_normal - plan.start_normal.dot(d) * d).normalized();
+  for (const BendStep& exact : plan.steps) {
+    const Eigen::Index k = exact.step;
+    BendStep s = exact;
+    // Feed to the point of the line nearest the polygon's vertex k.
+    s.feed_mm = round_to(std::max(0.0, (vertex(k) - p).dot(d)), feed_step_mm);
+    p += s.feed_mm * d;
+    // Turn and bend towards the polygon's next vertex, from where the wire really is.
+    const Vec3 target = (vertex(k + 1) - p).normalized();
+    const double theta = angle_between(d, target);
+    Vec3 b = target - target.dot(d) * d;
+    double phi = 0.0;
+    if (b.norm() > 1e-12) {
+      b.normalize();
+      phi = std::atan2(d.dot(nrm.cross(b)), nrm.dot(b));
+    }
+    s.bend_deg = std::min(round_to(theta * kDeg, angle_step_deg), 180.0 - angle_step_deg);
+    s.rotate_deg = round_to(phi * kDeg, angle_step_deg);
+    if (s.rotate_deg <= -180.0) s.rotate_deg += 360.0;  // the range is (−180, 180]
+    if (s.rotate_deg > 180.0) s.rotate_deg -= 360.0;
+    const double ph = s.rotate_deg / kDeg, th = s.bend_deg / kDeg;
+    const Vec3 nr = rotate_about(nrm, d, ph);
+    const Vec3 d_new = std::cos(th) * d + std::sin(th) * nr;
+    nrm = -std::sin(th) * d + std::cos(th) * nr;
+    d = d_new.normalized();
+    nrm = (nrm - nrm.dot(d) * d).normalized();
+    out.steps.push_back(s);
+  }
+  out.final_feed_mm = round_to(std::max(0.0, (plan.start_mm - p).dot(d)), feed_step_mm);
   return out;
 }
 

@@ -35,9 +35,15 @@
 // deviation from the sagitta κc²/8 to κc²/12. So feeds add up to the curve length to second order
 // (measured: 0.01% short on a 10 mm radius at the default tolerance) instead of falling short by
 // about κ·tolerance / 3,
-// and fewer bends meet the tolerance. The deviation is measured on 16 curve points per piece plus 8
-// per span it covers (an accurate estimate of the largest distance from the curve to its segment;
-// the curve is smooth at this scale) and on the vertex offsets δ.
+// and fewer bends meet the tolerance. The deviation is two-sided: the largest distance from 16
+// curve points per piece plus 8 per span it covers to its segment, and from 17 points of the
+// segment (its ends, the vertices, included) to the polyline of those curve points. A piece is
+// split while either exceeds the tolerance, so the vertices themselves stay within it, at sharp
+// bends too, and max_deviation_mm is what a replay measures.
+//
+// The angles of each step are measured between the polygon's own edges (the reference normal,
+// carried by the convention, is made perpendicular to the feed again at every step), so bend_deg
+// is the polygon's real turn and replaying the list does not drift however long it is.
 #pragma once
 
 #include <Eigen/Core>
@@ -99,5 +105,18 @@ BendPlan plan_bends(const ClosedBSpline& mm, const BendOptions& options = {});
 // following the conventions above: (m + 1) by 3, rows V_0 .. V_{m−1} and then the end of the final
 // feed (which coincides with V_0 when the plan closes).
 Eigen::MatrixX3d replay_bends(const BendPlan& plan);
+
+// The steps rounded for reading (steps.md): feeds to multiples of feed_step_mm, turns and bends to
+// multiples of angle_step_deg. Rounding each exact figure on its own would tilt everything after
+// it, and the errors add up along the wire (to several mm over a hundred steps at 1°); instead each
+// rounded figure is chosen from where the wire made with the rounded figures so far really is:
+// feed to the point nearest the polygon's next vertex, then turn and bend towards the vertex after
+// it. The strand then stays within the plan's deviation plus about half an angle step times the
+// longest feed, plus half a feed step, of the curve, however many steps there are.
+struct RoundedBends {
+  std::vector<BendStep> steps;  // as plan.steps (same step numbers and arc_mm), rounded figures
+  double final_feed_mm = 0.0;
+};
+RoundedBends round_bends(const BendPlan& plan, double feed_step_mm, double angle_step_deg);
 
 }  // namespace ws

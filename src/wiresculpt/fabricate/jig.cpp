@@ -101,12 +101,17 @@ struct Candidate {
   double grip = 0.0;  // half length of the clip body along the wire
 };
 
+// Why candidates were turned down, for the message when none is left.
+struct Rejections {
+  int steep = 0, bent = 0, crowded = 0;
+};
+
 Candidate evaluate_candidate(const WireSamples& w, int i, const Vec3& up, double plate_top,
-                             const ClipShape& clip, const JigOptions& o) {
+                             const ClipShape& clip, const JigOptions& o, Rejections& why) {
   Candidate c;
   const Vec3 p = w.p[i];
   const double slope = std::abs(w.tangent[i].dot(up));
-  if (slope > kMaxSlope) return c;
+  if (slope > kMaxSlope) return ++why.steep, c;
   const double cos_a = open_direction(w.tangent[i], up).dot(up);
   const double top_depth = -clip.bottom / cos_a - kPostInClip;  // below the wire's centre
   const double height = p.dot(up) - top_depth - plate_top;  // above the plate
@@ -118,8 +123,8 @@ Candidate evaluate_candidate(const WireSamples& w, int i, const Vec3& up, double
   const int reach = static_cast<int>(std::ceil((grip + kCutterOver) / kSampleMm));
   for (int k = -reach; k <= reach; ++k) {
     const int j = ((i + k) % n + n) % n;
-    if (std::abs(w.tangent[j].dot(up)) > kMaxSlope + 0.15) return c;
-    if (w.kappa[j] * (clip.half_width + 0.5) > 0.6) return c;
+    if (std::abs(w.tangent[j].dot(up)) > kMaxSlope + 0.15) return ++why.steep, c;
+    if (w.kappa[j] * (clip.half_width + 0.5) > 0.6) return ++why.bent, c;
   }
   const Vec3 post_top = p - top_depth * up;
   const Vec3 post_base = p - (p.dot(up) - plate_top) * up;
@@ -132,11 +137,11 @@ Candidate evaluate_candidate(const WireSamples& w, int i, const Vec3& up, double
     double u = 0.0;
     const double to_axis = point_segment(w.p[j], post_top, post_base, &u);
     clearance = std::min(clearance, to_axis - (r_top + u * (r_base - r_top)) - clip.r_wire);
-    if (gap > grip + body_radius + o.post_clearance_mm + 1.0)
+    if (gap > grip + kCutterOver + body_radius + clip.r_wire + o.post_clearance_mm + 1.0)
       clearance =
           std::min(clearance, point_segment(w.p[j], grip_a, grip_b) - body_radius - clip.r_wire);
   }
-  if (clearance < o.post_clearance_mm) return c;
+  if (clearance < o.post_clearance_mm) return ++why.crowded, c;
   c.ok = true;
   c.grip = grip;
   JigSupport& s = c.support;
@@ -336,14 +341,20 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
   jig.groove_diameter_mm = 2.0 * clip.r_groove;
   std::vector<Candidate> cand(static_cast<size_t>(n));
   std::vector<int> ok;
+  Rejections why;
   for (int i = 0; i < n; ++i) {
-    cand[i] = evaluate_candidate(w, i, up, plate_top, clip, o);
+    cand[i] = evaluate_candidate(w, i, up, plate_top, clip, o, why);
     if (cand[i].ok) ok.push_back(i);
   }
   progress.check_cancel();
-  if (ok.empty())
-    throw SolverError("jig: no place on the wire can take a clip (every stretch is steep, "
-                      "tightly bent, or crowded by other parts of the wire)");
+  if (ok.empty()) {
+    jig.notes.push_back("no place on the wire can take a clip: of " + std::to_string(n) +
+                        " places 1 mm apart, " + std::to_string(why.steep) + " are steep, " +
+                        std::to_string(why.bent) + " tightly bent and " +
+                        std::to_string(why.crowded) + " crowded by other parts of the wire");
+    jig.parts = 0;
+    return jig;
+  }
 
   // Several starts within the first span; the best plan by (largest gap, count).
   std::vector<int> best;

@@ -66,8 +66,9 @@ struct Jig {
   std::vector<std::string> notes;  // what a maker should know (a span that could not be met)
 };
 
-// The jig for a closed wire in mm standing with `up` pointing up. Progress stage "jig". Throws
-// OptionError for bad options, SolverError when a boolean fails.
+// The jig for a closed wire in mm standing with `up` pointing up. When no place on the wire can
+// take a clip the jig is empty (no supports, parts 0) and a note says why. Progress stage "jig".
+// Throws OptionError for bad options, SolverError when a boolean fails.
 Jig make_jig(const ClosedBSpline& wire_mm, const Vec3& up, const JigOptions& options,
              const Progress& progress = {});
 

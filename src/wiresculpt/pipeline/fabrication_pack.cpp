@@ -66,14 +66,17 @@ std::string steps_md(const BendPlan& plan, const nlohmann::json& report) {
     << " bends; the straight feeds follow the curve within "
     << fixed_decimals(plan.max_deviation_mm, 2) << " mm.\n\n"
     << kBendConventions << "\n"
-    << "Lengths are rounded to 0.1 mm and angles to 1° here; bends.csv has them exactly.\n\n"
+    << "Lengths are rounded to 0.1 mm and angles to 1° here; bends.csv has them exactly. Each "
+       "rounded figure is worked out from where the wire bent by the rounded figures before it "
+       "really is, so the rounding does not add up along the wire.\n\n"
     << "| step | at (mm of wire) | feed | turn | bend |\n|---|---|---|---|---|\n";
-  for (const BendStep& s : plan.steps)
+  const RoundedBends rounded = round_bends(plan, 0.1, 1.0);
+  for (const BendStep& s : rounded.steps)
     o << "| " << s.step << " | " << fixed_decimals(s.arc_mm, 1) << " | feed "
       << fixed_decimals(s.feed_mm, 1) << " mm | turn the wire " << fixed_decimals(s.rotate_deg, 0)
       << "° | bend " << fixed_decimals(s.bend_deg, 0) << "° |\n";
   o << "| " << plan.steps.size() + 1 << " | " << fixed_decimals(plan.curve_length_mm, 1)
-    << " | feed " << fixed_decimals(plan.final_feed_mm, 1)
+    << " | feed " << fixed_decimals(rounded.final_feed_mm, 1)
     << " mm | — | back at the start: join the ends |\n";
   return o.str();
 }
@@ -118,7 +121,8 @@ nlohmann::json jig_json(const Jig& jig, const JigOptions& o) {
                         {"post_radius_base_mm", s.post_radius_base_mm},
                         {"post_radius_top_mm", s.post_radius_top_mm},
                         {"clearance_mm", s.clearance_mm}});
-  return {{"file", "jig.stl"},
+  return {{"made", true},
+          {"file", "jig.stl"},
           {"picture", "jig.svg"},
           {"supports", supports},
           {"parts", jig.parts},
@@ -392,7 +396,13 @@ nlohmann::json write_fabrication_pack(const ClosedBSpline& wire, const Fabricati
   std::optional<Jig> jig;
   if (params.jig) {
     jig = make_jig(f.wire_mm, up_vector(frame.up), jig_options, progress);
-    r["jig"] = jig_json(*jig, jig_options);
+    for (const std::string& note : jig->notes) progress.warn("jig: " + note);
+    if (jig->supports.empty()) {
+      r["jig"] = {{"made", false}, {"notes", jig->notes}};
+      jig.reset();
+    } else {
+      r["jig"] = jig_json(*jig, jig_options);
+    }
   }
 
   // Everything in memory first.
@@ -408,7 +418,14 @@ nlohmann::json write_fabrication_pack(const ClosedBSpline& wire, const Fabricati
                      wire_svg(f.wire_mm, ti.up, ti.front, options.wire_mm, source.label));
   texts.emplace_back("bends.csv", bends_csv(f.bends));
   texts.emplace_back("steps.md", steps_md(f.bends, r));
-  texts.emplace_back("report.md", report_md(r, f) + (jig ? jig_md(*jig) : std::string()));
+  std::string jig_section;
+  if (jig) {
+    jig_section = jig_md(*jig);
+  } else if (r.contains("jig")) {
+    jig_section = "\n## Jig\n\nNo jig was made: " +
+                  r["jig"]["notes"].front().get<std::string>() + ".\n";
+  }
+  texts.emplace_back("report.md", report_md(r, f) + jig_section);
   if (jig) texts.emplace_back("jig.svg", jig_svg(*jig, f, frame, "Jig: " + source.label));
   texts.emplace_back("report.json", r.dump(1) + "\n");
   TemplateOptions to;
