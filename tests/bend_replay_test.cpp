@@ -3,13 +3,14 @@
 // every shared model and procedural knots, with and without a bend limit. The strand must stay
 // within the pack's stated tolerance of the curve everywhere (both ways: every point of the strand
 // near the curve and every point of the curve near the strand) and close within it.
+#include "support/bend_replay.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "support/bend_replay.h"
 #include "support/cli.h"
 #include "support/models.h"
 #include "wiresculpt/curve/bspline.h"
@@ -72,12 +73,12 @@ void check_pack(const std::filesystem::path& pack, double bend_limit_deg) {
   const std::vector<Vec3> hand = test::replay_rows(md, start, dir, nrm);
   const test::ReplayDistance h = test::replay_distance(hand, wire);
   const double bound = steps_md_bound(tol, md);
-  EXPECT_LE(h.strand_to_curve, bound) << "steps.md strand leaves the curve at step "
-                                      << h.worst_step;
+  EXPECT_LE(h.strand_to_curve, bound)
+      << "steps.md strand leaves the curve at step " << h.worst_step;
   EXPECT_LE(h.curve_to_strand, bound);
   EXPECT_LE((hand.back() - hand.front()).norm(), bound);
-  std::cout << pack.filename().string() << ": " << rows.size() - 1 << " bends, largest "
-            << largest << "°, csv off by " << d.strand_to_curve << " / " << d.curve_to_strand
+  std::cout << pack.filename().string() << ": " << rows.size() - 1 << " bends, largest " << largest
+            << "°, csv off by " << d.strand_to_curve << " / " << d.curve_to_strand
             << " mm, closes within " << (strand.back() - strand.front()).norm()
             << " mm; steps.md off by " << h.strand_to_curve << " mm, closes within "
             << (hand.back() - hand.front()).norm() << " mm (bound " << bound << " mm)\n";

@@ -74,8 +74,8 @@ TEST(CliFabricate, PackIsCompleteAndTheBendListRebuildsTheWire) {
   }
   EXPECT_NEAR(feeds, L, 0.005 * L) << "the feeds must add up to the wire length";
   const auto& b = rep["bends"];
-  const std::vector<Vec3> pts =
-      test::replay_rows(rows, vec(b["start_mm"]), vec(b["start_direction"]), vec(b["start_normal"]));
+  const std::vector<Vec3> pts = test::replay_rows(
+      rows, vec(b["start_mm"]), vec(b["start_direction"]), vec(b["start_normal"]));
   // Every rebuilt point near the wire (its polyline in wire.obj, 0.5 mm steps), and the replay
   // closes.
   const Eigen::MatrixX3d wire = test::read_obj_polyline(pack / "wire.obj");
@@ -133,7 +133,8 @@ TEST(CliFabricate, MaxBendAndLetterPaperAndHeight) {
                               " --height-mm 120 --wire-mm 1 --max-bend-deg 12 --paper letter "
                               "--allowance-mm 35 --progress none");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const test::BendRow& row : test::parse_bends_csv(slurp(pack / "bends.csv"))) EXPECT_LE(row.bend, 12.0 + 1e-6);
+  for (const test::BendRow& row : test::parse_bends_csv(slurp(pack / "bends.csv")))
+    EXPECT_LE(row.bend, 12.0 + 1e-6);
   const nlohmann::json rep = nlohmann::json::parse(slurp(pack / "report.json"));
   EXPECT_EQ(rep["size"]["kind"], "height");
   EXPECT_NEAR(rep["size"]["extent_mm"][1].get<double>(), 120.0, 1e-6);  // spot is y-up

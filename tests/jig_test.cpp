@@ -2,6 +2,8 @@
 // closed, manifold solid without self-intersections (read back from jig.stl), grooves on the
 // wire's centre line, posts and clips clear of the rest of the wire, no unsupported stretch over
 // the span, and bad options refused with their key.
+#include "wiresculpt/fabricate/jig.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +15,6 @@
 #include "support/models.h"
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/export/curve_readers.h"
-#include "wiresculpt/fabricate/jig.h"
 #include "wiresculpt/fabricate/solids.h"
 #include "wiresculpt/mesh/closest_point.h"
 #include "wiresculpt/mesh/io.h"
@@ -56,9 +57,10 @@ struct Grip {
 };
 
 // Checks a jig against its wire: the solid, the grooves, the clearances and the spans.
+// span_mm 0: the span is not checked.
 void check_jig(const TriMesh& solid, const ClosedBSpline& wire, const std::vector<Grip>& grips,
-               const std::vector<double>& arcs, double wire_mm, double clearance_mm,
-               double span_mm, double post_clearance_mm) {
+               const std::vector<double>& arcs, double wire_mm, double clearance_mm, double span_mm,
+               double post_clearance_mm) {
   const SolidCheck c = check_solid(solid);
   EXPECT_TRUE(c.valid()) << c.problem();
   EXPECT_EQ(c.components, 1);
@@ -75,7 +77,9 @@ void check_jig(const TriMesh& solid, const ClosedBSpline& wire, const std::vecto
     if (d <= 0.0) d += L;
     largest = std::max(largest, d);
   }
-  EXPECT_LE(largest, span_mm + 1e-6);
+  if (span_mm > 0.0) {
+    EXPECT_LE(largest, span_mm + 1e-6);
+  }
 
   const ClosestPointQuery query(solid);
   const double r_wire = 0.5 * wire_mm, r_groove = 0.5 * (wire_mm + clearance_mm);
@@ -132,19 +136,27 @@ TEST(Jig, TorusKnotStandingOnItsSideAndFlat) {
       EXPECT_GE(s.clearance_mm, o.post_clearance_mm);
       EXPECT_GT(s.post_radius_base_mm, s.post_radius_top_mm);
     }
-    EXPECT_NEAR(jig.largest_span_mm, [&] {
-      double g = 0.0;
-      for (size_t k = 0; k < arcs.size(); ++k)
-        g = std::max(g, std::fmod(arcs[(k + 1) % arcs.size()] - arcs[k] + knot.length(),
-                                  knot.length()));
-      return g;
-    }(), 1e-9);
-    check_jig(jig.solid, knot, grips, arcs, o.wire_mm, o.clearance_mm, o.span(),
+    EXPECT_NEAR(
+        jig.largest_span_mm,
+        [&] {
+          double g = 0.0;
+          for (size_t k = 0; k < arcs.size(); ++k)
+            g = std::max(
+                g, std::fmod(arcs[(k + 1) % arcs.size()] - arcs[k] + knot.length(), knot.length()));
+          return g;
+        }(),
+        1e-9);
+    // Lying flat (z up) every stretch can be reached from below; standing on its side (y up)
+    // the steep parts cannot, and the jig says so.
+    const bool flat = up.z() == 1.0;
+    check_jig(jig.solid, knot, grips, arcs, o.wire_mm, o.clearance_mm, flat ? o.span() : 0.0,
               o.post_clearance_mm);
+    EXPECT_EQ(jig.notes.empty(), jig.largest_span_mm <= o.span());
     // Taller posts are thicker.
-    const auto [lo, hi] = std::minmax_element(
-        jig.supports.begin(), jig.supports.end(),
-        [](const JigSupport& a, const JigSupport& b) { return a.post_height_mm < b.post_height_mm; });
+    const auto [lo, hi] = std::minmax_element(jig.supports.begin(), jig.supports.end(),
+                                              [](const JigSupport& a, const JigSupport& b) {
+                                                return a.post_height_mm < b.post_height_mm;
+                                              });
     if (hi->post_height_mm > lo->post_height_mm + 10.0) {
       EXPECT_GT(hi->post_radius_base_mm, lo->post_radius_base_mm);
     }
@@ -158,7 +170,7 @@ TEST(Jig, PackHasAJigThatHoldsItsWire) {
                    " --resolution 60 -M 3 -K 2 --max-sites 8 --progress none -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = run_cli("fabricate " + quoted(d / "gen") + " -o " + quoted(d / "pack") +
-              " --size-mm 150 --jig-span-mm 35 --progress none");
+              " --size-mm 150 --jig-span-mm 30 --progress none");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json rep = nlohmann::json::parse(slurp(d / "pack" / "report.json"));
   ASSERT_TRUE(rep.contains("jig"));
@@ -169,18 +181,26 @@ TEST(Jig, PackHasAJigThatHoldsItsWire) {
     grips.push_back({s["grip_from_mm"].get<double>(), s["grip_to_mm"].get<double>()});
     arcs.push_back(s["arc_mm"].get<double>());
   }
-  EXPECT_LE(j["largest_unsupported_span_mm"].get<double>(), 35.0);
-  EXPECT_EQ(j["span_limit_mm"].get<double>(), 35.0);
+  // Spot's wire runs steeply round the legs, where no clip can hold it from below: the report says
+  // how long the longest unsupported stretch is, and says so when it is over the limit.
+  EXPECT_EQ(j["span_limit_mm"].get<double>(), 30.0);
+  const double largest = j["largest_unsupported_span_mm"].get<double>();
+  EXPECT_EQ(largest > 30.0, !j["notes"].empty()) << largest;
+  EXPECT_TRUE(j["fits_bed"].get<bool>());
+  EXPECT_EQ(j["parts"].get<int>(), 1);
   // The wire as the pack's curve file has it (the same spline the jig was made for).
   const std::string md = slurp(d / "pack" / "report.md");
   EXPECT_NE(md.find("| J1 |"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(d / "pack" / "jig.svg"));
-  const TriMesh solid = weld(read_mesh(d / "pack" / "jig.stl").mesh);
-  EXPECT_NEAR(test::signed_volume(solid), j["volume_mm3"].get<double>(),
-              1e-3 * j["volume_mm3"].get<double>());
+  // jig.obj has the solid's vertices exactly; jig.stl the same triangles in single precision.
+  const TriMesh solid = read_mesh(d / "pack" / "jig.obj").mesh;
+  const TriMesh stl = weld(read_mesh(d / "pack" / "jig.stl").mesh);
+  EXPECT_EQ(stl.num_faces(), solid.num_faces());
+  EXPECT_NEAR(test::signed_volume(stl), j["volume_mm3"].get<double>(),
+              1e-4 * j["volume_mm3"].get<double>());
   const ClosedBSpline wire = read_curve_file(d / "pack" / "wire.obj").spline;
   check_jig(solid, wire, grips, arcs, rep["wire"]["diameter_mm"].get<double>(),
-            j["clearance_mm"].get<double>(), 35.0, j["post_clearance_mm"].get<double>());
+            j["clearance_mm"].get<double>(), 0.0, j["post_clearance_mm"].get<double>());
   const SolidCheck c = check_solid(solid);
   EXPECT_TRUE(c.valid()) << c.problem();
   EXPECT_EQ(c.components, 1);
@@ -195,8 +215,7 @@ TEST(Jig, PackHasAJigThatHoldsItsWire) {
     r = run_cli("fabricate " + quoted(d / "gen") + " -o " + quoted(d / "bad") + " " + bad +
                 " --progress none");
     EXPECT_EQ(r.exit_code, 2) << bad;
-    EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find(' '))),
-              std::string::npos)
+    EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find(' '))), std::string::npos)
         << bad << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(d / "bad"));
   }
@@ -227,8 +246,8 @@ TEST(Solids, UnionAndDifferenceOfBoxesAreValidSolids) {
     for (int i = 0; i < 8; ++i)
       m.V.row(i) = (lo + side * Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1)).transpose();
     m.F.resize(12, 3);
-    m.F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4,
-        6, 1, 3, 5, 3, 7, 5;
+    m.F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6,
+        1, 3, 5, 3, 7, 5;
     return m;
   };
   const TriMesh a = cube(Vec3::Zero(), 2.0), b = cube(Vec3(1, 1, 1), 2.0),

@@ -40,8 +40,8 @@ std::vector<BendRow> parse_steps_md(const std::string& text) {
   std::smatch m;
   while (std::getline(in, line)) {
     if (std::regex_search(line, m, bend_row)) {
-      rows.push_back({std::stoi(m[1]), std::stod(m[2]), std::stod(m[3]), std::stod(m[4]),
-                      std::stod(m[5])});
+      rows.push_back(
+          {std::stoi(m[1]), std::stod(m[2]), std::stod(m[3]), std::stod(m[4]), std::stod(m[5])});
     } else if (std::regex_search(line, m, last_row)) {
       rows.push_back({std::stoi(m[1]), std::stod(m[2]), std::stod(m[3]), 0.0, 0.0});
     } else {
@@ -120,8 +120,8 @@ ReplayDistance replay_distance(const std::vector<Vec3>& strand, const Eigen::Mat
   auto to_curve = [&](const Vec3& p) {
     double best = INFINITY;
     for (Eigen::Index i = 0; i < n; ++i)
-      best = std::min(best, to_segment(p, curve.row(i).transpose(),
-                                       curve.row((i + 1) % n).transpose()));
+      best = std::min(best,
+                      to_segment(p, curve.row(i).transpose(), curve.row((i + 1) % n).transpose()));
     return best;
   };
   for (std::size_t k = 0; k + 1 < strand.size(); ++k)

@@ -17,28 +17,29 @@ void JigOptions::validate() const {
   if (!(std::isfinite(wire_mm) && wire_mm > 0.0))
     throw OptionError("wire-mm", "wire-mm must be positive, got " + format_fixed(wire_mm, 3));
   if (!(std::isfinite(clearance_mm) && clearance_mm >= 0.0 && clearance_mm <= 2.0))
-    throw OptionError("jig-clearance-mm", "jig-clearance-mm must be in [0, 2], got " +
-                                              format_fixed(clearance_mm, 3));
+    throw OptionError("jig-clearance-mm",
+                      "jig-clearance-mm must be in [0, 2], got " + format_fixed(clearance_mm, 3));
   if (!(std::isfinite(span_mm) && span_mm >= 0.0))
-    throw OptionError("jig-span-mm",
-                      "jig-span-mm must be >= 0 (0: by the gauge), got " + format_fixed(span_mm, 3));
+    throw OptionError("jig-span-mm", "jig-span-mm must be >= 0 (0: by the gauge), got " +
+                                         format_fixed(span_mm, 3));
   if (span_mm > 0.0 && span_mm < 4.0 * (wire_mm + clearance_mm) + 8.0)
     throw OptionError("jig-span-mm", "jig-span-mm (" + format_fixed(span_mm, 1) +
                                          ") must leave room for the clips: at least " +
                                          format_fixed(4.0 * (wire_mm + clearance_mm) + 8.0, 1) +
                                          " mm for this wire");
   if (!(std::isfinite(bed_mm) && bed_mm >= 20.0))
-    throw OptionError("jig-bed-mm", "jig-bed-mm must be at least 20, got " + format_fixed(bed_mm, 1));
+    throw OptionError("jig-bed-mm",
+                      "jig-bed-mm must be at least 20, got " + format_fixed(bed_mm, 1));
   if (!(post_clearance_mm >= 0.0 && plate_thickness_mm > 0.0 && segments >= 6))
     throw OptionError("jig: post clearance, plate thickness or segments out of range");
 }
 
 namespace {
 
-constexpr double kSampleMm = 1.0;     // candidate spacing along the wire
-constexpr double kMaxSlope = 0.5;     // |tangent · up| at a clip: 30° from horizontal
-constexpr double kPostInClip = 0.6;   // how far a post reaches into its clip body
-constexpr double kCutterOver = 1.5;   // the groove cutter runs past the body at each end
+constexpr double kSampleMm = 1.0;    // candidate spacing along the wire
+constexpr double kMaxSlope = 0.8;    // |tangent · up| at a clip: 53° from horizontal
+constexpr double kPostInClip = 0.6;  // how far a post reaches into its clip body
+constexpr double kCutterOver = 1.5;  // the groove cutter runs past the body at each end
 
 // The sizes of a clip for this wire.
 struct ClipShape {
@@ -114,8 +115,8 @@ Candidate evaluate_candidate(const WireSamples& w, int i, const Vec3& up, double
   if (slope > kMaxSlope) return ++why.steep, c;
   const double cos_a = open_direction(w.tangent[i], up).dot(up);
   const double top_depth = -clip.bottom / cos_a - kPostInClip;  // below the wire's centre
-  const double height = p.dot(up) - top_depth - plate_top;  // above the plate
-  const double r_top = std::min(clip.half_width, 1.2 + 0.01 * height);
+  const double height = p.dot(up) - top_depth - plate_top;      // above the plate
+  const double r_top = std::min(0.8 * clip.half_width, 1.2 + 0.01 * height);  // inside the clip
   const double r_base = r_top + 0.3 + 0.015 * height;
   const double grip = r_top + clip.r_wire + o.post_clearance_mm + 0.5;
   // Within the grip the clip follows the wire: gentle enough bends, no steep stretch.
@@ -123,7 +124,7 @@ Candidate evaluate_candidate(const WireSamples& w, int i, const Vec3& up, double
   const int reach = static_cast<int>(std::ceil((grip + kCutterOver) / kSampleMm));
   for (int k = -reach; k <= reach; ++k) {
     const int j = ((i + k) % n + n) % n;
-    if (std::abs(w.tangent[j].dot(up)) > kMaxSlope + 0.15) return ++why.steep, c;
+    if (std::abs(w.tangent[j].dot(up)) > kMaxSlope + 0.1) return ++why.steep, c;
     if (w.kappa[j] * (clip.half_width + 0.5) > 0.6) return ++why.bent, c;
   }
   const Vec3 post_top = p - top_depth * up;
@@ -278,9 +279,8 @@ TriMesh box(const Vec3& centre, const Vec3 axes[3], const Vec3& half) {
 
 // The clip at a support: its body (a rectangle swept along the wire) and its groove cutter (a
 // circle of the groove radius swept a little further).
-void clip_meshes(const ClosedBSpline& wire, const JigSupport& s,
-                 double grip, const Vec3& up, const ClipShape& clip, const JigOptions& o,
-                 TriMesh& body, TriMesh& cutter) {
+void clip_meshes(const ClosedBSpline& wire, const JigSupport& s, double grip, const Vec3& up,
+                 const ClipShape& clip, const JigOptions& o, TriMesh& body, TriMesh& cutter) {
   auto along = [&](double from, double to, double step) {
     const int n = std::max(2, static_cast<int>(std::ceil((to - from) / step)) + 1);
     Eigen::VectorXd t(n);
@@ -301,14 +301,16 @@ void clip_meshes(const ClosedBSpline& wire, const JigSupport& s,
     std::vector<Vec3> path, side, open;
     frames(along(s.arc_mm - grip, s.arc_mm + grip, 0.5), path, side, open);
     const double hw = clip.half_width;
-    const std::vector<Vec2> rect{{-hw, clip.bottom}, {hw, clip.bottom}, {hw, clip.top},
-                                 {-hw, clip.top}};
+    const std::vector<Vec2> rect{
+        {-hw, clip.bottom}, {hw, clip.bottom}, {hw, clip.top}, {-hw, clip.top}};
     body = sweep(path, side, open, rect, Vec2(0.0, 0.5 * (clip.bottom + clip.top)));
   }
   {
     std::vector<Vec3> path, side, open;
-    frames(along(s.arc_mm - grip - kCutterOver, s.arc_mm + grip + kCutterOver, 0.5), path, side,
-           open);
+    // Rings spaced and placed unlike the body's, so that no cutter ring lies in a body ring's
+    // plane (coplanar edges make slivers when the result is rounded to doubles).
+    frames(along(s.arc_mm - grip - kCutterOver, s.arc_mm + grip + 1.13 * kCutterOver, 0.43), path,
+           side, open);
     // The polygon's flats at the groove radius, so the groove is at least that wide everywhere.
     const double r = clip.r_groove / std::cos(std::numbers::pi / o.segments);
     std::vector<Vec2> circle;
@@ -375,8 +377,10 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
   jig.largest_span_mm = largest_gap(best, w);
   if (jig.largest_span_mm > jig.span_limit_mm + 1e-9)
     jig.notes.push_back("the wire could not be supported every " +
-                        format_fixed(jig.span_limit_mm, 0) + " mm: the longest unsupported "
-                        "stretch is " + format_fixed(jig.largest_span_mm, 0) +
+                        format_fixed(jig.span_limit_mm, 0) +
+                        " mm: the longest unsupported "
+                        "stretch is " +
+                        format_fixed(jig.largest_span_mm, 0) +
                         " mm (there the wire is steep, tightly bent or crowded)");
 
   // The solid: each support's post and clip body, less its groove; then all with the plate.
@@ -393,7 +397,8 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
     const TriMesh post = frustum(s.base_mm - 1.0 * up, s.base_mm + s.post_height_mm * up,
                                  s.post_radius_base_mm, s.post_radius_top_mm, o.segments);
     const TriMesh holder[] = {post, body};
-    parts.push_back(solid_difference(solid_union(holder), cutter));
+    const TriMesh held = solid_union(holder);
+    parts.push_back(solid_difference(held, cutter));
     {
       const double r = s.post_radius_base_mm + 3.0;
       lo1 = std::min(lo1, s.base_mm.dot(e1) - r), hi1 = std::max(hi1, s.base_mm.dot(e1) + r);
@@ -402,10 +407,11 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
     progress.report("jig", 0.8 * (k + 1) / best.size());
   }
   const Vec3 axes[3] = {e1, e2, up};
-  const Vec3 centre =
-      0.5 * (lo1 + hi1) * e1 + 0.5 * (lo2 + hi2) * e2 + (plate_top - 0.5 * o.plate_thickness_mm) * up;
-  parts.insert(parts.begin(),
-               box(centre, axes, Vec3(0.5 * (hi1 - lo1), 0.5 * (hi2 - lo2), 0.5 * o.plate_thickness_mm)));
+  const Vec3 centre = 0.5 * (lo1 + hi1) * e1 + 0.5 * (lo2 + hi2) * e2 +
+                      (plate_top - 0.5 * o.plate_thickness_mm) * up;
+  parts.insert(
+      parts.begin(),
+      box(centre, axes, Vec3(0.5 * (hi1 - lo1), 0.5 * (hi2 - lo2), 0.5 * o.plate_thickness_mm)));
   jig.footprint_mm[0] = hi1 - lo1;
   jig.footprint_mm[1] = hi2 - lo2;
   jig.fits_bed = std::max(jig.footprint_mm[0], jig.footprint_mm[1]) <= o.bed_mm;
@@ -417,8 +423,7 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
   jig.solid = solid_union(parts);
   progress.report("jig", 0.95);
   const SolidCheck check = check_solid(jig.solid);
-  if (!check.valid())
-    throw SolverError("jig: the solid came out " + check.problem());
+  if (!check.valid()) throw SolverError("jig: the solid came out " + check.problem());
   jig.volume_mm3 = check.volume;
   jig.box = bounding_box(jig.solid.V);
   progress.report("jig", 1.0);

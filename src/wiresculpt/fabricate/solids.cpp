@@ -1,5 +1,6 @@
 #include "wiresculpt/fabricate/solids.h"
 
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
@@ -19,37 +20,45 @@ namespace ws {
 
 namespace {
 
+// Checks run on doubles (exact predicates); booleans construct their intersection points exactly
+// (with inexact constructions, points rounded while the result is built can make it
+// self-intersect), and the result is rounded to doubles once, at the end.
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
+using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
+using ExactMesh = CGAL::Surface_mesh<ExactKernel::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
-Mesh to_cgal(const TriMesh& m) {
-  Mesh out;
-  std::vector<Mesh::Vertex_index> v(static_cast<size_t>(m.num_vertices()));
+template <class M>
+M to_cgal(const TriMesh& m) {
+  using Point = typename M::Point;
+  M out;
+  std::vector<typename M::Vertex_index> v(static_cast<size_t>(m.num_vertices()));
   for (int i = 0; i < m.num_vertices(); ++i)
-    v[i] = out.add_vertex(Kernel::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2)));
+    v[i] = out.add_vertex(Point(m.V(i, 0), m.V(i, 1), m.V(i, 2)));
   for (int f = 0; f < m.num_faces(); ++f)
-    if (out.add_face(v[m.F(f, 0)], v[m.F(f, 1)], v[m.F(f, 2)]) == Mesh::null_face())
+    if (out.add_face(v[m.F(f, 0)], v[m.F(f, 1)], v[m.F(f, 2)]) == M::null_face())
       throw SolverError("solid: face " + std::to_string(f) +
                         " cannot be added (the mesh is not an oriented manifold)");
   return out;
 }
 
-TriMesh from_cgal(const Mesh& m) {
+template <class M>
+TriMesh from_cgal(const M& m) {
   TriMesh out;
   out.V.resize(static_cast<Eigen::Index>(m.number_of_vertices()), 3);
-  std::map<Mesh::Vertex_index, int> index;
+  std::map<typename M::Vertex_index, int> index;
   int i = 0;
-  for (Mesh::Vertex_index v : m.vertices()) {
+  for (auto v : m.vertices()) {
     const auto& p = m.point(v);
-    out.V.row(i) << p.x(), p.y(), p.z();
+    out.V.row(i) << CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z());
     index[v] = i++;
   }
   std::vector<std::array<int, 3>> faces;
-  for (Mesh::Face_index f : m.faces()) {
+  for (auto f : m.faces()) {
     std::array<int, 3> tri{};
     int k = 0;
-    for (Mesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m)) {
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) {
       if (k == 3) throw SolverError("solid: a boolean left a face that is not a triangle");
       tri[k++] = index[v];
     }
@@ -88,7 +97,7 @@ SolidCheck check_solid(const TriMesh& mesh) {
   if (mesh.num_faces() == 0) return c;
   Mesh m;
   try {
-    m = to_cgal(mesh);
+    m = to_cgal<Mesh>(mesh);
   } catch (const SolverError&) {
     return c;  // an edge on more than two faces or a flipped face: none of the checks hold
   }
@@ -139,16 +148,16 @@ TriMesh solid_union(std::span<const TriMesh> parts) {
     boxes[k].push_back(b);
   }
   if (batches.empty()) return {};
-  Mesh acc;
+  ExactMesh acc;
   for (size_t k = 0; k < batches.size(); ++k) {
     std::vector<TriMesh> batch;
     for (const TriMesh* p : batches[k]) batch.push_back(*p);
-    Mesh next = to_cgal(concatenate_meshes(batch));
+    ExactMesh next = to_cgal<ExactMesh>(concatenate_meshes(batch));
     if (k == 0) {
       acc = std::move(next);
       continue;
     }
-    Mesh out;
+    ExactMesh out;
     if (!PMP::corefine_and_compute_union(acc, next, out))
       throw SolverError("solid union: the result would not be a manifold solid");
     acc = std::move(out);
@@ -157,7 +166,7 @@ TriMesh solid_union(std::span<const TriMesh> parts) {
 }
 
 TriMesh solid_difference(const TriMesh& a, const TriMesh& b) {
-  Mesh ma = to_cgal(a), mb = to_cgal(b), out;
+  ExactMesh ma = to_cgal<ExactMesh>(a), mb = to_cgal<ExactMesh>(b), out;
   if (!PMP::corefine_and_compute_difference(ma, mb, out))
     throw SolverError("solid difference: the result would not be a manifold solid");
   return from_cgal(out);

@@ -13,14 +13,14 @@
 namespace ws {
 
 struct SolidCheck {
-  bool closed = false;              // no boundary edge (every edge on two faces)
-  bool manifold = false;            // no vertex whose faces form more than one fan
-  bool outward = false;             // normals point out (positive volume)
-  bool self_intersecting = true;    // two faces cross (or touch away from shared elements)
-  int components = 0;               // connected components of faces
-  double volume = 0.0;              // enclosed volume, in the mesh's units cubed
+  bool closed = false;            // no boundary edge (every edge on two faces)
+  bool manifold = false;          // no vertex whose faces form more than one fan
+  bool outward = false;           // normals point out (positive volume)
+  bool self_intersecting = true;  // two faces cross (or touch away from shared elements)
+  int components = 0;             // connected components of faces
+  double volume = 0.0;            // enclosed volume, in the mesh's units cubed
   bool valid() const { return closed && manifold && outward && !self_intersecting; }
-  std::string problem() const;      // "" when valid, else what is wrong, for messages
+  std::string problem() const;  // "" when valid, else what is wrong, for messages
 };
 
 // The checks above. An empty mesh is not closed.

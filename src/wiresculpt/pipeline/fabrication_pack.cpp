@@ -123,6 +123,7 @@ nlohmann::json jig_json(const Jig& jig, const JigOptions& o) {
                         {"clearance_mm", s.clearance_mm}});
   return {{"made", true},
           {"file", "jig.stl"},
+          {"exact_file", "jig.obj"},
           {"picture", "jig.svg"},
           {"supports", supports},
           {"parts", jig.parts},
@@ -156,7 +157,8 @@ std::string jig_svg(const Jig& jig, const Fabrication& f, const WireFrame& frame
   WireDrawing wire;
   wire.points = f.wire_mm.sample_by_arc_length(0.5);
   wire.title = title;
-  wire.notes.push_back(std::to_string(jig.supports.size()) + " clips, longest unsupported stretch " +
+  wire.notes.push_back(std::to_string(jig.supports.size()) +
+                       " clips, longest unsupported stretch " +
                        fixed_decimals(jig.largest_span_mm, 0) + " mm");
   return candidate_svg(jig.solid, wire, panels);
 }
@@ -422,8 +424,8 @@ nlohmann::json write_fabrication_pack(const ClosedBSpline& wire, const Fabricati
   if (jig) {
     jig_section = jig_md(*jig);
   } else if (r.contains("jig")) {
-    jig_section = "\n## Jig\n\nNo jig was made: " +
-                  r["jig"]["notes"].front().get<std::string>() + ".\n";
+    jig_section =
+        "\n## Jig\n\nNo jig was made: " + r["jig"]["notes"].front().get<std::string>() + ".\n";
   }
   texts.emplace_back("report.md", report_md(r, f) + jig_section);
   if (jig) texts.emplace_back("jig.svg", jig_svg(*jig, f, frame, "Jig: " + source.label));
@@ -439,7 +441,10 @@ nlohmann::json write_fabrication_pack(const ClosedBSpline& wire, const Fabricati
   prepare_output_dir(dir);
   for (const auto& [name, text] : texts) write_file_atomically(dir / name, text);
   write_stl(dir / "tube.stl", f.tube);
-  if (jig) write_stl(dir / "jig.stl", jig->solid);
+  if (jig) {
+    write_stl(dir / "jig.stl", jig->solid);
+    write_obj(dir / "jig.obj", jig->solid);
+  }
   write_obj(dir / "tube.obj", f.tube);
   write_ply(dir / "tube.ply", f.tube);
   write_template_pdf((dir / "template.pdf").string(), ti, to);

@@ -464,8 +464,8 @@ std::vector<Entry<FabricationParams>> make_fabrication_table() {
       [](auto& p) -> auto& { return p.jig; }));
   t.push_back(number<P>(
       "jig-clearance-mm", "--jig-clearance-mm", "fabrication", none,
-      "Print clearance of the jig's grooves: groove diameter = wire diameter + this, mm", 0.0,
-      2.0, [](auto& p) -> auto& { return p.jig_clearance_mm; }));
+      "Print clearance of the jig's grooves: groove diameter = wire diameter + this, mm", 0.0, 2.0,
+      [](auto& p) -> auto& { return p.jig_clearance_mm; }));
   t.push_back(number<P>(
       "jig-span-mm", "--jig-span-mm", "fabrication", none,
       "Longest stretch of wire the jig leaves unsupported, mm (0: 25 x the wire diameter, at "
