@@ -59,6 +59,11 @@ echo docs/images/generate_overview.svg
 "$BIN" fabricate "$TMP/overview_default" -o "$TMP/pack150" --size-mm 150 -q --progress none
 cp "$TMP/pack150/template_front.svg" docs/images/fabricate_template_front.svg
 cp "$TMP/pack150/wire.svg" docs/images/fabricate_wire.svg
+cp "$TMP/pack150/jig.svg" docs/images/fabricate_jig.svg
+if command -v blender >/dev/null; then  # the jig with its wire, rendered (docs/fabricate.md §5)
+  blender -b --python scripts/render_jig.py -- "$TMP/pack150" docs/images/fabricate_jig.png y \
+    >/dev/null 2>&1 && echo docs/images/fabricate_jig.png
+fi
 "$BIN" fabricate "$TMP/overview_default" -o "$TMP/pack400" --size-mm 400 -q --progress none
 cp "$TMP/pack400/template_side.svg" docs/images/fabricate_template_tiled.svg
 echo docs/images/fabricate_template_front.svg docs/images/fabricate_wire.svg docs/images/fabricate_template_tiled.svg
