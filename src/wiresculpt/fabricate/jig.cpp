@@ -201,6 +201,24 @@ double largest_gap(const std::vector<int>& chosen, const WireSamples& w) {
   return g;
 }
 
+// The walk from up to 24 starts among the candidates within the first span, the best by its
+// largest gap (any gap within the span counts the same) and then by its number of supports.
+std::vector<int> best_walk(const std::vector<int>& ok, const WireSamples& w, double span) {
+  size_t in_first_span = 1;
+  while (in_first_span < ok.size() && w.s[ok[in_first_span]] - w.s[ok.front()] <= span)
+    ++in_first_span;
+  const size_t stride = std::max<size_t>(1, in_first_span / 24);
+  auto key = [&](const std::vector<int>& plan) {
+    return std::make_pair(std::max(largest_gap(plan, w), span), plan.size());
+  };
+  std::vector<int> best;
+  for (size_t k = 0; k < in_first_span; k += stride) {
+    std::vector<int> plan = walk(ok, w, ok[k], span);
+    if (best.empty() || key(plan) < key(best)) best = std::move(plan);
+  }
+  return best;
+}
+
 // Meshes. Every builder returns an outward-oriented closed mesh.
 void orient_outward(TriMesh& m) {
   double v = 0.0;
@@ -358,21 +376,7 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
     return jig;
   }
 
-  // Several starts within the first span; the best plan by (largest gap, count).
-  std::vector<int> best;
-  double best_gap = INFINITY;
-  const int starts = 24;
-  for (int k = 0; k < starts; ++k) {
-    const int first = ok[static_cast<size_t>(k) * ok.size() / starts];
-    if (k > 0 && w.s[first] - w.s[ok.front()] > jig.span_limit_mm) break;
-    const std::vector<int> plan = walk(ok, w, first, jig.span_limit_mm);
-    const double gap = largest_gap(plan, w);
-    auto key = [&](double g, size_t count) {
-      return std::make_pair(std::max(g, jig.span_limit_mm), count);
-    };
-    const bool better = key(gap, plan.size()) < key(best_gap, best.size());
-    if (best.empty() || better) best = plan, best_gap = gap;
-  }
+  std::vector<int> best = best_walk(ok, w, jig.span_limit_mm);
   std::sort(best.begin(), best.end());
   jig.largest_span_mm = largest_gap(best, w);
   if (jig.largest_span_mm > jig.span_limit_mm + 1e-9)
