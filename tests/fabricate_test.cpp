@@ -339,7 +339,7 @@ TEST(FabricateContacts, FinerSamplingAgreesAndBadOptionsRefused) {
 
 double size_of(const ClosedBSpline& s) { return curve_bounding_box(s).extent().maxCoeff(); }
 
-// The checks every plan must pass (issue 5): the replay rebuilds the polygon, closes, stays within
+// The checks every plan must pass: the replay rebuilds the polygon, closes, stays within
 // tolerance and 1% of the size of the curve, feeds add up, angles in range.
 void check_plan(const ClosedBSpline& s, const BendPlan& plan, const BendOptions& opt) {
   const Eigen::MatrixX3d R = replay_bends(plan);

@@ -1,5 +1,5 @@
 // The bend list: the closed wire approximated by straight feeds and bends from its start point,
-// the way a wire-bending machine (or a person with pliers) makes it (METHOD.md §10; issue 5).
+// the way a wire-bending machine (or a person with pliers) makes it (docs/method.md §10).
 // Units: mm and degrees.
 //
 // Conventions (copied into steps.md and the docs):

@@ -1,5 +1,5 @@
 // Contacts: places where two parts of the wire that are far apart along it come closer than the
-// wire's diameter, so their surfaces touch or overlap (METHOD.md §10; issue 5). The artist wraps
+// wire's diameter, so their surfaces touch or overlap (docs/method.md §10). The artist wraps
 // or solders the wire there; a 3D-printed tube is fused there.
 //
 // Definition. For two points C(a), C(b) of the centre line, the gap is |C(a) − C(b)|; the surfaces

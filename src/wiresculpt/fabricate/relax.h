@@ -1,6 +1,6 @@
 // Relaxing tight bends: local smoothing of the wire's control points until every bend meets the
-// minimum bend radius, or the curve would have to move farther than allowed (METHOD.md §10;
-// issue 5, `--relax-bends`). Units: mm.
+// minimum bend radius, or the curve would have to move farther than allowed (docs/method.md §10,
+// `--relax-bends`). Units: mm.
 //
 // Method (local smoothing of the control polygon, as little as opens the bend; the smoother is
 // Whittaker's, "On a new method of graduation", Proc. Edinburgh Math. Soc. 41, 1923, applied to

@@ -1,4 +1,4 @@
-// Real size for fabrication (METHOD.md §10; issue 5): wire gauges and scaling the wire curve to the
+// Real size for fabrication (docs/method.md §10): wire gauges and scaling the wire curve to the
 // sculpture's size in millimetres. Every length in src/wiresculpt/fabricate/ is in mm.
 //
 // American Wire Gauge (ASTM B258, "Standard Specification for Standard Nominal Diameters and

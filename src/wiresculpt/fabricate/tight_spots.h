@@ -1,5 +1,5 @@
-// Tight spots: where the wire would have to bend tighter than the wire allows (METHOD.md §10;
-// issue 5). The bend radius of the curve at t is 1 / κ(t), κ = |C' × C''| / |C'|³ (the radius of
+// Tight spots: where the wire would have to bend tighter than the wire allows (docs/method.md §10).
+// The bend radius of the curve at t is 1 / κ(t), κ = |C' × C''| / |C'|³ (the radius of
 // the osculating circle, measured to the wire's centre line); a tight spot is a maximal run of
 // the curve where κ > 1 / min_bend_radius.
 //

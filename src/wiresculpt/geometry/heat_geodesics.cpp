@@ -14,6 +14,7 @@
 
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/core/parallel.h"
+#include "wiresculpt/core/union_find.h"
 #include "wiresculpt/geometry/face_frames.h"
 #include "wiresculpt/geometry/intrinsic_delaunay.h"
 
@@ -28,12 +29,35 @@ struct Sample {
   std::array<double, 3> r{};
 };
 
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
+// The triangles the operators are built on: the mesh's own, or its intrinsic Delaunay
+// triangulation (same vertices, flipped edges, each face in its own plane).
+struct OperatorTriangles {
+  std::vector<detail::FaceFrame> frames;
+  Eigen::MatrixX3i faces;
+  std::vector<char> boundary_vertex;  // only for the intrinsic triangulation
+  double mean_edge_length = 0.0;      // only for the intrinsic triangulation
+};
+
+void check_heat_input(const TriMesh& mesh, const HeatOptions& options) {
+  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
+  if (nf == 0) throw InputError("<mesh>", "geodesics need a mesh with at least one face");
+  if (!mesh.V.allFinite()) throw InputError("<mesh>", "vertex coordinates are not finite");
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k)
+      if (mesh.F(f, k) < 0 || mesh.F(f, k) >= nv)
+        throw InputError("<mesh>",
+                         "face " + std::to_string(f) + " has a vertex index out of range");
+  if (!(options.time_factor > 0.0) || !std::isfinite(options.time_factor))
+    throw OptionError("heat time factor must be positive, got " +
+                      std::to_string(options.time_factor));
+}
+
+SparseMatrix diagonal_matrix(const Eigen::VectorXd& d) {
+  const Eigen::Index n = d.size();
+  SparseMatrix D(n, n);
+  D.reserve(Eigen::VectorXi::Ones(n));
+  for (Eigen::Index i = 0; i < n; ++i) D.insert(i, i) = d[i];
+  return D;
 }
 
 // Columns per chunk of distance_each. Measured on a 50k-vertex mesh, the batched solve costs
@@ -78,6 +102,12 @@ struct HeatGeodesics::Impl {
         poisson(o.backend) {}
 
   void build();
+  using OperatorTriangles = ws::OperatorTriangles;
+  OperatorTriangles triangulate();
+  void precompute_faces(const OperatorTriangles& tri);
+  std::vector<int> label_components();
+  void factor_systems(const SparseMatrix& L, const Eigen::VectorXd& mass,
+                      const std::vector<char>& on_boundary, const std::vector<int>& representative);
   Eigen::MatrixXd solve(const Eigen::MatrixXd& heat_rhs,
                         const std::vector<std::vector<Sample>>& samples) const;
   int check_vertex(int v) const {
@@ -104,91 +134,69 @@ struct HeatGeodesics::Impl {
   }
 };
 
-void HeatGeodesics::Impl::build() {
-  nv = mesh.num_vertices();
-  nf = mesh.num_faces();
-  if (nf == 0) throw InputError("<mesh>", "geodesics need a mesh with at least one face");
-  if (!mesh.V.allFinite()) throw InputError("<mesh>", "vertex coordinates are not finite");
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k)
-      if (mesh.F(f, k) < 0 || mesh.F(f, k) >= nv)
-        throw InputError("<mesh>",
-                         "face " + std::to_string(f) + " has a vertex index out of range");
-  if (!(options.time_factor > 0.0) || !std::isfinite(options.time_factor))
-    throw OptionError("heat time factor must be positive, got " +
-                      std::to_string(options.time_factor));
-
-  // Per-face precomputation: a query's gradient and divergence become two short loops over
-  // these numbers. The gradient direction only needs grad(u) up to a positive factor, so the
-  // basis is A' grad(hat_k), which is also exactly what the divergence needs. On the intrinsic
-  // triangulation the faces are its own (same vertices, flipped edges), each in its own plane.
+HeatGeodesics::Impl::OperatorTriangles HeatGeodesics::Impl::triangulate() {
   intrinsic = options.triangulation == HeatTriangulation::kIntrinsicDelaunay ||
               (options.triangulation == HeatTriangulation::kAuto &&
                non_delaunay_edge_share(mesh) > kAutoIntrinsicShare);
-  std::vector<detail::FaceFrame> frames;
-  Eigen::MatrixX3i faces;
-  std::vector<char> intrinsic_boundary;
-  double intrinsic_h = 0.0;
+  OperatorTriangles out;
   if (intrinsic) {
     IntrinsicOptions io;
     io.mollify = options.mollify;
     IntrinsicTriangulation tri = intrinsic_delaunay(mesh, io);
-    frames = detail::intrinsic_face_frames(tri);
-    faces = std::move(tri.F);
-    intrinsic_boundary = std::move(tri.boundary_vertex);
-    intrinsic_h = tri.mean_edge_length;
+    out.frames = detail::intrinsic_face_frames(tri);
+    out.faces = std::move(tri.F);
+    out.boundary_vertex = std::move(tri.boundary_vertex);
+    out.mean_edge_length = tri.mean_edge_length;
   } else {
-    frames = detail::face_frames(mesh);
-    faces = mesh.F;
+    out.frames = detail::face_frames(mesh);
+    out.faces = mesh.F;
   }
+  return out;
+}
+
+// Per-face precomputation: a query's gradient and divergence become two short loops over these
+// numbers. The gradient direction only needs grad(u) up to a positive factor, so the basis is
+// A' grad(hat_k), which is also exactly what the divergence needs.
+void HeatGeodesics::Impl::precompute_faces(const OperatorTriangles& tri) {
   corner.resize(3 * static_cast<std::size_t>(nf));
   basis.resize(9 * static_cast<std::size_t>(nf));
   for (int f = 0; f < nf; ++f) {
     for (int k = 0; k < 3; ++k) {
-      corner[3 * f + k] = faces(f, k);
-      const Vec3 b = frames[f].clamped_area * frames[f].grad[k];
+      corner[3 * f + k] = tri.faces(f, k);
+      const Vec3 b = tri.frames[f].clamped_area * tri.frames[f].grad[k];
       for (int c = 0; c < 3; ++c) basis[9 * f + 3 * k + c] = b[c];
     }
   }
+}
 
-  // Vertex components (through faces); a vertex in no face is a component of its own.
-  std::vector<int> parent(nv);
-  std::iota(parent.begin(), parent.end(), 0);
+// Vertex components (through faces; a vertex in no face is a component of its own), numbered in
+// the order of their smallest vertex; returns that vertex of each.
+std::vector<int> HeatGeodesics::Impl::label_components() {
+  UnionFind sets(nv);
   for (int f = 0; f < nf; ++f)
-    for (int k = 1; k < 3; ++k) {
-      const int a = find_root(parent, mesh.F(f, 0)), b = find_root(parent, mesh.F(f, k));
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
+    for (int k = 1; k < 3; ++k) sets.unite(mesh.F(f, 0), mesh.F(f, k));
   component.assign(nv, -1);
   std::vector<int> root_label(nv, -1);
   std::vector<int> representative;
   for (int i = 0; i < nv; ++i) {
-    const int r = find_root(parent, i);
+    const int r = sets.find(i);
     if (root_label[r] < 0) {
       root_label[r] = num_components++;
       representative.push_back(i);
     }
     component[i] = root_label[r];
   }
+  return representative;
+}
+
+// The heat systems (Neumann, and Dirichlet when averaged) and the Poisson system, factored side
+// by side (the factorizations are most of the set-up time).
+void HeatGeodesics::Impl::factor_systems(const SparseMatrix& L, const Eigen::VectorXd& mass,
+                                         const std::vector<char>& on_boundary,
+                                         const std::vector<int>& representative) {
   std::vector<char> used(nv, 0);
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) used[mesh.F(f, k)] = 1;
-
-  const detail::CotanAssembly assembly =
-      detail::assemble_cotan_laplacian(nv, faces, frames, intrinsic ? nullptr : &mesh.V);
-  const SparseMatrix& L = assembly.L;
-  const std::vector<char>& on_boundary = intrinsic ? intrinsic_boundary : assembly.boundary_vertex;
-  h = intrinsic ? intrinsic_h : assembly.mean_edge_length;
-  if (!(h > 0.0)) throw SolverError("geodesics: the mesh has no edge of positive length");
-  t = options.time_factor * h * h;
-  for (int i = 0; i < nv; ++i)
-    if (on_boundary[i]) boundary_vertices.push_back(i);
-  boundary = !boundary_vertices.empty();
-  dirichlet = boundary && options.average_boundary_conditions;
-
-  Eigen::VectorXd mass = Eigen::VectorXd::Zero(nv);
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) mass[corner[3 * f + k]] += frames[f].area / 3.0;
   // Diagonal additions: the mass for the heat system; for both, an identity row for a vertex in
   // no face (its row is empty otherwise), so that it decouples: its heat and potential are 0 and
   // it is reachable only from itself.
@@ -205,13 +213,7 @@ void HeatGeodesics::Impl::build() {
     const int p = representative[c];
     if (used[p]) pois_diag[p] += std::max(L.coeff(p, p), 1e-300);
   }
-  const auto diagonal = [this](const Eigen::VectorXd& d) {
-    SparseMatrix D(nv, nv);
-    D.reserve(Eigen::VectorXi::Ones(nv));
-    for (int i = 0; i < nv; ++i) D.insert(i, i) = d[i];
-    return D;
-  };
-  SparseMatrix heat = t * L + diagonal(heat_diag);
+  SparseMatrix heat = t * L + diagonal_matrix(heat_diag);
   heat.makeCompressed();
   SparseMatrix heat_d;
   if (dirichlet) {
@@ -221,19 +223,41 @@ void HeatGeodesics::Impl::build() {
         [&](Eigen::Index i, Eigen::Index j, double) { return !on_boundary[i] && !on_boundary[j]; });
     Eigen::VectorXd ones = Eigen::VectorXd::Zero(nv);
     for (int b : boundary_vertices) ones[b] = 1.0;
-    heat_d += diagonal(ones);
+    heat_d += diagonal_matrix(ones);
     heat_d.makeCompressed();
   }
-  SparseMatrix pois = L + diagonal(pois_diag);
+  SparseMatrix pois = L + diagonal_matrix(pois_diag);
   pois.makeCompressed();
-  // The systems are independent: factor them side by side (the factorizations are most of the
-  // set-up time).
   std::vector<std::pair<SparseSPDSolver*, const SparseMatrix*>> systems{{&heat_neumann, &heat},
                                                                         {&poisson, &pois}};
   if (dirichlet) systems.emplace_back(&heat_dirichlet, &heat_d);
   parallel_for(static_cast<int>(systems.size()), 0,
                [&](int i) { systems[i].first->factor(*systems[i].second); });
 }
+
+void HeatGeodesics::Impl::build() {
+  check_heat_input(mesh, options);
+  nv = mesh.num_vertices();
+  nf = mesh.num_faces();
+  const OperatorTriangles tri = triangulate();
+  precompute_faces(tri);
+  const std::vector<int> representative = label_components();
+  const detail::CotanAssembly assembly =
+      detail::assemble_cotan_laplacian(nv, tri.faces, tri.frames, intrinsic ? nullptr : &mesh.V);
+  const std::vector<char>& on_boundary = intrinsic ? tri.boundary_vertex : assembly.boundary_vertex;
+  h = intrinsic ? tri.mean_edge_length : assembly.mean_edge_length;
+  if (!(h > 0.0)) throw SolverError("geodesics: the mesh has no edge of positive length");
+  t = options.time_factor * h * h;
+  for (int i = 0; i < nv; ++i)
+    if (on_boundary[i]) boundary_vertices.push_back(i);
+  boundary = !boundary_vertices.empty();
+  dirichlet = boundary && options.average_boundary_conditions;
+  Eigen::VectorXd mass = Eigen::VectorXd::Zero(nv);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) mass[corner[3 * f + k]] += tri.frames[f].area / 3.0;
+  factor_systems(assembly.L, mass, on_boundary, representative);
+}
+
 Eigen::MatrixXd HeatGeodesics::Impl::solve(const Eigen::MatrixXd& heat_rhs,
                                            const std::vector<std::vector<Sample>>& samples) const {
   const Eigen::Index k = heat_rhs.cols();
