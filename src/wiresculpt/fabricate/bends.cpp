@@ -116,17 +116,19 @@ Polygon build_polygon(const ClosedBSpline& s, const std::vector<double>& t) {
 
 }  // namespace
 
-BendPlan plan_bends(const ClosedBSpline& mm, const BendOptions& options) {
-  options.validate();
-  mm.validate();
+namespace {
+
+// The feed polygon's parameters: from 8 vertices evenly spaced in parameter (each piece well short
+// of a half turn for any curve the knots can resolve), pieces whose deviation (both ways,
+// corners included) is over the tolerance, or whose turn is over max_bend, are halved until none
+// is (or max_vertices is reached). Deviation sampling is dense per span, so no wiggle inside a
+// long piece is missed. Returns the polygon of the parameters in `t`.
+Polygon refine_polygon(const ClosedBSpline& mm, const BendOptions& options,
+                       std::vector<double>& t) {
   const double n = mm.period();
   const double tol = options.tolerance_mm;
   const double max_bend = options.max_bend_deg / kDeg;
-
-  // Start with 8 vertices evenly spaced in parameter (each piece well short of a half turn for
-  // any curve the knots can resolve); deviation sampling is dense per span, so no wiggle inside a
-  // long piece is missed.
-  std::vector<double> t;
+  t.clear();
   for (int k = 0; k < 8; ++k) t.push_back(n * k / 8.0);
   Polygon poly;
   for (;;) {
@@ -163,32 +165,30 @@ BendPlan plan_bends(const ClosedBSpline& mm, const BendOptions& options) {
     t = std::move(next);
   }
 
-  const int m = static_cast<int>(t.size());
-  BendPlan plan;
-  plan.tolerance_mm = tol;
-  plan.vertices = poly.V;
-  plan.parameters = Eigen::Map<const Eigen::VectorXd>(t.data(), m);
-  plan.curve_length_mm = mm.length();
-  plan.max_deviation_mm = *std::max_element(poly.deviation.begin(), poly.deviation.end());
+  return poly;
+}
 
+// The steps from the polygon's own directions: the feed direction d is the polygon's edge, and
+// the reference normal n is carried by the bend convention but made perpendicular to d again
+// after every step, so rounding cannot grow along the steps and bend_deg is the polygon's real
+// turn. Fills start_*, steps, max_bend_achieved_deg, final_feed_mm and total_feed_mm.
+void plan_steps(const ClosedBSpline& mm, const std::vector<double>& t, BendPlan& plan) {
+  const int m = static_cast<int>(t.size());
+  const Eigen::MatrixX3d& V = plan.vertices;
   std::vector<Vec3> dir(static_cast<size_t>(m));
   std::vector<double> feed(static_cast<size_t>(m));
   for (int k = 0; k < m; ++k) {
-    const Vec3 e = poly.V.row((k + 1) % m) - poly.V.row(k);
+    const Vec3 e = V.row((k + 1) % m) - V.row(k);
     feed[k] = e.norm();
     dir[k] = e / feed[k];
   }
-  plan.start_mm = poly.V.row(0).transpose();
+  plan.start_mm = V.row(0).transpose();
   plan.start_direction = dir[0];
   {
     const Vec3 b = dir[1] - dir[1].dot(dir[0]) * dir[0];
     plan.start_normal = b.norm() > 1e-12 ? Vec3(b.normalized()) : any_perpendicular(dir[0]);
   }
 
-  // Each step's angles are measured from the polygon's own directions: the feed direction d is
-  // the polygon's edge, and the reference normal n is carried by the bend convention but made
-  // perpendicular to d again after every step, so rounding cannot grow along the steps and
-  // bend_deg is the polygon's real turn.
   Vec3 nrm = plan.start_normal;
   double arc = 0.0;
   for (int k = 1; k < m; ++k) {
@@ -220,8 +220,25 @@ BendPlan plan_bends(const ClosedBSpline& mm, const BendOptions& options) {
   plan.closing_angle_deg = angle_between(dir[m - 1], dir[0]) * kDeg;
   plan.total_feed_mm = 0.0;
   for (double f : feed) plan.total_feed_mm += f;
+}
+
+}  // namespace
+
+BendPlan plan_bends(const ClosedBSpline& mm, const BendOptions& options) {
+  options.validate();
+  mm.validate();
+  std::vector<double> t;
+  const Polygon poly = refine_polygon(mm, options, t);
+  const int m = static_cast<int>(t.size());
+  BendPlan plan;
+  plan.tolerance_mm = options.tolerance_mm;
+  plan.vertices = poly.V;
+  plan.parameters = Eigen::Map<const Eigen::VectorXd>(t.data(), m);
+  plan.curve_length_mm = mm.length();
+  plan.max_deviation_mm = *std::max_element(poly.deviation.begin(), poly.deviation.end());
+  plan_steps(mm, t, plan);
   plan.within_tolerance =
-      plan.max_deviation_mm <= tol &&
+      plan.max_deviation_mm <= options.tolerance_mm &&
       (options.max_bend_deg == 0.0 || plan.max_bend_achieved_deg <= options.max_bend_deg + 1e-9);
   return plan;
 }

@@ -112,101 +112,133 @@ double max_curvature_on(const ClosedBSpline& s, int first, int count) {
 
 }  // namespace
 
+namespace {
+
+// What every window of one relaxation shares.
+struct RelaxSetting {
+  const Eigen::MatrixX3d& P0;  // the control points before any change
+  int n = 0;
+  double limit = 0.0;       // no control point moves farther than this (mm)
+  double target = 0.0;      // the radius relaxed to: a margin above the minimum (mm)
+  double mean_speed = 0.0;  // mean arc length per control point
+  int max_window = 1;
+};
+
+// The control points a spot's window moves, the spans that must open (its own, one more either
+// side) and every span one of the window's points shapes.
+struct SpotWindow {
+  Window w;
+  int core_first = 0, core_count = 0;
+  int all_first = 0, all_count = 0;
+};
+
+// The run's control points plus `margin` either side; at most max_window points, centred on the
+// run's peak.
+SpotWindow spot_window(const TightSpot& spot, int margin, const RelaxSetting& r) {
+  int first = static_cast<int>(std::floor(spot.t_start)) - margin;
+  int last_span = static_cast<int>(std::floor(spot.t_end));
+  if (spot.t_end < spot.t_start) last_span += r.n;  // through the seam
+  int last = last_span + 3 + margin;
+  if (last - first + 1 > r.max_window) {
+    first = static_cast<int>(std::floor(spot.t_peak)) + 2 - r.max_window / 2;
+    last = first + r.max_window - 1;
+  }
+  SpotWindow sw;
+  sw.w = Window{wrap(first, r.n), last - first + 1};
+  sw.core_first = static_cast<int>(std::floor(spot.t_start)) - 1;
+  sw.core_count = last_span - sw.core_first + 2;
+  sw.all_first = first - 3;
+  sw.all_count = sw.w.size + 3;
+  return sw;
+}
+
+void clamp_to_limit(Eigen::MatrixX3d& Q, const Window& w, const RelaxSetting& r) {
+  for (int k = 0; k < w.size; ++k) {
+    const int i = wrap(w.first + k, r.n);
+    const Vec3 moved = (Q.row(i) - r.P0.row(i)).transpose();
+    const double len = moved.norm();
+    if (len > r.limit) Q.row(i) = r.P0.row(i) + (moved * (r.limit / len)).transpose();
+  }
+}
+
+// Relaxes one spot of `current` (the curve of P) in P: the least smoothing (largest μ) of its
+// window that opens the spot without tightening the window's other spans beyond what they were
+// or the target; failing that, the one that lowers its tightest curvature most, if any does;
+// failing that, no change. Returns whether the spot opened.
+bool relax_spot(Eigen::MatrixX3d& P, const ClosedBSpline& current, const TightSpot& spot,
+                int margin, const RelaxSetting& r) {
+  const SpotWindow sw = spot_window(spot, margin, r);
+  const double core_before = max_curvature_on(current, sw.core_first, sw.core_count);
+  const double allowed =
+      (1.0 + 1e-6) *
+      std::max(max_curvature_on(current, sw.all_first, sw.all_count), 1.0 / r.target);
+  const WindowSmoother smoother(P, sw.w);
+  Eigen::MatrixX3d best = P;
+  double best_core = core_before;
+  bool solved = false;
+  for (int step = 0; step < kSmoothingSteps && !solved; ++step) {
+    const double mu = step + 1 == kSmoothingSteps ? 0.0 : kMuLargest * std::pow(kMuFactor, -step);
+    const Eigen::MatrixX3d F = smoother.solve(mu);
+    Eigen::MatrixX3d Q = P;
+    for (int k = 0; k < sw.w.size; ++k) Q.row(wrap(sw.w.first + k, r.n)) = F.row(k);
+    clamp_to_limit(Q, sw.w, r);
+    const ClosedBSpline trial = make_closed_bspline(Q);
+    // Smoothing that nearly stops the curve (a cusp forming) is no relaxation.
+    if (min_speed(trial, sw.all_first, sw.all_count) < kMinSpeedFraction * r.mean_speed) break;
+    if (max_curvature_on(trial, sw.all_first, sw.all_count) > allowed) continue;
+    const double core = max_curvature_on(trial, sw.core_first, sw.core_count);
+    if (core * r.target <= 1.0) {
+      solved = true;
+    } else if (!(core < (1.0 - 1e-3) * best_core)) {
+      continue;
+    }
+    best = std::move(Q);
+    best_core = core;
+  }
+  P = std::move(best);
+  return solved;
+}
+
+}  // namespace
+
 RelaxResult relax_bends(const ClosedBSpline& mm, const RelaxOptions& options) {
   options.validate();
   mm.validate();
   const int n = mm.num_control_points();
-  const double limit = options.max_displacement_mm > 0.0 ? options.max_displacement_mm
-                                                         : 3.0 * options.min_bend_radius_mm;
-  const double target = kMargin * options.min_bend_radius_mm;
   const Eigen::MatrixX3d P0 = mm.control_points;
-  Eigen::MatrixX3d P = P0;
   const double spacing = mm.length() / n;  // mean arc length per control point = mean speed
-  const double mean_speed = spacing;
   // Windows of at most half the curve: their fixed ends then stay apart, so the fair fill between
   // them cannot fold back on itself.
-  const int max_window = std::max(1, n / 2);
+  const RelaxSetting r{P0,
+                       n,
+                       options.max_displacement_mm > 0.0 ? options.max_displacement_mm
+                                                         : 3.0 * options.min_bend_radius_mm,
+                       kMargin * options.min_bend_radius_mm,
+                       spacing,
+                       std::max(1, n / 2)};
   int margin =
       static_cast<int>(std::ceil(std::numbers::pi * options.min_bend_radius_mm / spacing)) + 1;
-
-  auto clamp_to_limit = [&](Eigen::MatrixX3d& Q, const Window& w) {
-    for (int k = 0; k < w.size; ++k) {
-      const int i = wrap(w.first + k, n);
-      const Vec3 moved = (Q.row(i) - P0.row(i)).transpose();
-      const double len = moved.norm();
-      if (len > limit) Q.row(i) = P0.row(i) + (moved * (limit / len)).transpose();
-    }
-  };
-
+  Eigen::MatrixX3d P = P0;
   RelaxResult result;
-  result.displacement_limit_mm = limit;
+  result.displacement_limit_mm = r.limit;
   ClosedBSpline current = mm;
   for (int round = 0; round < options.max_iterations && n > 4; ++round) {
-    const std::vector<TightSpot> spots = find_tight_runs(current, target);
+    const std::vector<TightSpot> spots = find_tight_runs(current, r.target);
     if (spots.empty()) break;
     result.iterations = round + 1;
-
-    // One window per spot, processed in turn (each sees the points the previous ones moved): the
-    // control points of the run plus the margin on either side, at most max_window points
-    // centred on the run's peak.
+    // One window per spot, in turn: each sees the points the previous ones moved.
     bool grow = false;
     const Eigen::MatrixX3d before = P;
     for (const TightSpot& spot : spots) {
-      int first = static_cast<int>(std::floor(spot.t_start)) - margin;
-      int last_span = static_cast<int>(std::floor(spot.t_end));
-      if (spot.t_end < spot.t_start) last_span += n;  // through the seam
-      int last = last_span + 3 + margin;
-      if (last - first + 1 > max_window) {
-        first = static_cast<int>(std::floor(spot.t_peak)) + 2 - max_window / 2;
-        last = first + max_window - 1;
-      }
-      const Window w{wrap(first, n), last - first + 1};
-      // The spot's own spans (one more either side) must open; the window's spans (every span
-      // one of its points shapes) must not get tighter than they were or than the target.
-      const int core_first = static_cast<int>(std::floor(spot.t_start)) - 1;
-      const int core_count = last_span - core_first + 2;
-      const int all_first = first - 3, all_count = w.size + 3;
-      const double core_before = max_curvature_on(current, core_first, core_count);
-      const double allowed =
-          (1.0 + 1e-6) * std::max(max_curvature_on(current, all_first, all_count), 1.0 / target);
-
-      const WindowSmoother smoother(P, w);
-      // The least smoothing (largest μ) that opens the spot; failing that, the one that lowers
-      // its tightest curvature most, if any does; failing that, no change.
-      Eigen::MatrixX3d best = P;
-      double best_core = core_before;
-      bool solved = false;
-      for (int step = 0; step < kSmoothingSteps && !solved; ++step) {
-        const double mu =
-            step + 1 == kSmoothingSteps ? 0.0 : kMuLargest * std::pow(kMuFactor, -step);
-        const Eigen::MatrixX3d F = smoother.solve(mu);
-        Eigen::MatrixX3d Q = P;
-        for (int k = 0; k < w.size; ++k) Q.row(wrap(w.first + k, n)) = F.row(k);
-        clamp_to_limit(Q, w);
-        const ClosedBSpline trial = make_closed_bspline(Q);
-        // Smoothing that nearly stops the curve (a cusp forming) is no relaxation.
-        if (min_speed(trial, all_first, all_count) < kMinSpeedFraction * mean_speed) break;
-        if (max_curvature_on(trial, all_first, all_count) > allowed) continue;
-        const double core = max_curvature_on(trial, core_first, core_count);
-        if (core * target <= 1.0) {
-          solved = true;
-        } else if (!(core < (1.0 - 1e-3) * best_core)) {
-          continue;
-        }
-        best = std::move(Q);
-        best_core = core;
-      }
-      if (!solved) grow = true;
-      P = best;
+      if (!relax_spot(P, current, spot, margin, r)) grow = true;
       current = make_closed_bspline(P);
     }
     // Nothing moved (every point in the windows is held at the displacement limit) and the
     // windows cannot grow any more: more rounds would not change anything.
     const bool moved = (P - before).cwiseAbs().maxCoeff() > 1e-12 * spacing;
-    if (!moved && (!grow || margin >= max_window)) break;
+    if (!moved && (!grow || margin >= r.max_window)) break;
     if (grow) margin = static_cast<int>(std::ceil(1.5 * margin)) + 1;
   }
-
   result.spline = current;
   result.remaining = find_tight_spots(current, options.min_bend_radius_mm);
   for (int i = 0; i < n; ++i) {
