@@ -42,6 +42,7 @@ echo "  wires/candidates.json   every candidate as data (path, spline, scores, m
 echo "  pack/report.md          candidate 1 at 150 mm: length to cut, bends, tight spots, contacts"
 echo "  pack/template.pdf       1:1 templates to print; pack/steps.md the bending steps"
 echo "  pack/wire.obj .ma .usda the curve for Blender and Maya; pack/tube.stl the wire as a mesh"
+echo "  pack/jig.stl            a 3D-printable holder for the wire (clips listed in report.md)"
 echo
 echo "Look at $OUT/wires/overview.svg"
 echo

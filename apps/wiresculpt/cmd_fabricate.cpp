@@ -49,6 +49,12 @@ void print_summary(const nlohmann::json& r, const std::filesystem::path& pack) {
       "wrote %s: report.md, steps.md, bends.csv, template.pdf, template_*.svg, wire.obj/"
       ".ma/.usda/.svg, tube.stl/.obj/.ply\nstart with %s\n",
       pack.string().c_str(), (pack / "report.md").string().c_str());
+  if (r.contains("jig") && r["jig"].value("made", false)) {
+    const nlohmann::json& j = r["jig"];
+    std::printf("jig: %s, %zu clips, %d part(s), longest unsupported stretch %.0f mm\n",
+                j.value("file", std::string("jig.stl")).c_str(), j["supports"].size(),
+                j.value("parts", 1), j.value("largest_unsupported_span_mm", 0.0));
+  }
 }
 
 // "3" or "edited".
