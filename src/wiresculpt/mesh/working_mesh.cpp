@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -125,7 +126,65 @@ void presimplify(SurfaceMesh& sm, SurfaceMesh::Property_map<SurfaceMesh::Edge_in
   sm.collect_garbage();
 }
 
+// ResolutionMode::kAuto (docs/method.md §1). The input's detail is read from two things: the
+// length of its edges (the input's own sampling: a clean model is not refined beyond it) and how
+// sharply the surface bends across its edges (a thin leg or ear bends a lot between neighbouring
+// faces). h is the smaller of: the median edge length, and the radius of curvature at the
+// kAutoRadiusQuantile-th quantile (the most curved 5% of the surface) times kAutoBend, the angle in
+// radians the surface may turn across one working edge: a tube of radius r gets 2 pi / kAutoBend,
+// over 6, edges around, so thin parts keep several edges across.
+constexpr double kAutoEdgeQuantile = 0.5;
+constexpr double kAutoRadiusQuantile = 0.05;
+constexpr double kAutoBend = 1.0;
+
+double quantile(std::vector<double>& v, double q) {
+  const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[static_cast<std::size_t>(k)];
+}
+
+double detail_edge_length(const TriMesh& mesh, double feature_angle_deg) {
+  const EdgeTopology topo(mesh);
+  std::vector<double> lengths, radii;
+  lengths.reserve(topo.edges.size());
+  radii.reserve(topo.edges.size());
+  const double crease = feature_angle_deg * M_PI / 180.0;
+  auto normal = [&](int f) {
+    const Vec3 a = mesh.vertex(mesh.F(f, 0)), b = mesh.vertex(mesh.F(f, 1)),
+               c = mesh.vertex(mesh.F(f, 2));
+    return Vec3((b - a).cross(c - a));
+  };
+  auto centroid = [&](int f) {
+    return Vec3((mesh.vertex(mesh.F(f, 0)) + mesh.vertex(mesh.F(f, 1)) + mesh.vertex(mesh.F(f, 2))) /
+                3.0);
+  };
+  for (int e = 0; e < topo.num_edges(); ++e) {
+    const double l = (mesh.vertex(topo.edges[e][0]) - mesh.vertex(topo.edges[e][1])).norm();
+    if (l > 0.0) lengths.push_back(l);
+    if (topo.edge_face_count[e] != 2) continue;
+    const Vec3 n0 = normal(topo.edge_faces[e][0]), n1 = normal(topo.edge_faces[e][1]);
+    const double s = n0.cross(n1).norm(), c = n0.dot(n1);
+    if (!(s > 0.0) && !(c < 0.0)) continue;  // flat, or a degenerate face
+    const double angle = std::atan2(s, c);
+    if (angle >= crease || angle < 1e-6) continue;  // creases stay as constraints; flat is no limit
+    const double d = (centroid(topo.edge_faces[e][0]) - centroid(topo.edge_faces[e][1])).norm();
+    if (d > 0.0) radii.push_back(d / angle);
+  }
+  double h = std::numeric_limits<double>::infinity();
+  if (!lengths.empty()) h = quantile(lengths, kAutoEdgeQuantile);
+  if (!radii.empty()) h = std::min(h, kAutoBend * quantile(radii, kAutoRadiusQuantile));
+  return h;
+}
+
 }  // namespace
+
+double working_edge_length(const TriMesh& repaired, const WorkingMeshOptions& options) {
+  const double diag = bounding_box(repaired.V).diagonal();
+  const double finest = diag / options.resolution;
+  if (options.mode == ResolutionMode::kFixed || repaired.num_faces() == 0) return finest;
+  const double coarsest = diag / std::min(kAutoCoarsestResolution, options.resolution);
+  return std::clamp(detail_edge_length(repaired, options.feature_angle), finest, coarsest);
+}
 
 WorkingMesh make_working_mesh(const TriMesh& repaired, const WorkingMeshOptions& options,
                               const Progress& progress) {
@@ -148,8 +207,7 @@ WorkingMesh make_working_mesh(const TriMesh& repaired, const WorkingMeshOptions&
     return out;
   }
 
-  const double diag = bounding_box(repaired.V).diagonal();
-  const double h = diag / options.resolution;
+  const double h = working_edge_length(repaired, options);
 
   SurfaceMesh sm;
   sm.reserve(static_cast<SurfaceMesh::size_type>(repaired.num_vertices()),

@@ -246,6 +246,22 @@ std::vector<Entry<GenerateParams>> model_entries() {
       "resolution", "--resolution", "model", M,
       "Working-mesh resolution rho: target edge length = bounding-box diagonal / rho", 10.0, 2000.0,
       [](auto& p) -> auto& { return p.model.working.resolution; }));
+  {
+    ParamInfo i = make_info<P>(
+        "resolution-mode", "--resolution-mode", "model", ParamType::kChoice, M,
+        "fixed: edge length = diagonal / resolution; auto: from the input's own detail, at most "
+        "that fine and at most diagonal / 60 coarse");
+    i.choices = {"fixed", "auto"};
+    t.push_back(custom<P>(
+        i,
+        [](const P& p) {
+          return nlohmann::json(p.model.working.mode == ResolutionMode::kAuto ? "auto" : "fixed");
+        },
+        [](P& p, const nlohmann::json& v) {
+          p.model.working.mode =
+              v.get<std::string>() == "auto" ? ResolutionMode::kAuto : ResolutionMode::kFixed;
+        }));
+  }
   t.push_back(boolean<P>(
       "no-remesh", "--no-remesh", "model", M,
       "Use the repaired input as the working mesh (no isotropic remeshing)",
