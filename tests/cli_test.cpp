@@ -45,6 +45,23 @@ TEST(Cli, InfoNoRemeshKeepsRepairedMesh) {
   EXPECT_EQ(j["working"]["vertices"].get<int>(), 2930);
 }
 
+TEST(Cli, InfoResolutionModeAutoFollowsTheModel) {
+  // The 2930-vertex Spot: the fixed default upsamples it to ~25k; auto stays near its own size.
+  const RunResult fixed = run_cli("info " + quoted(test::bundled_spot()) + " --json --progress none");
+  const RunResult autom = run_cli("info " + quoted(test::bundled_spot()) +
+                                  " --json --resolution-mode auto --progress none");
+  ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
+  ASSERT_EQ(autom.exit_code, 0) << autom.err;
+  const int n_fixed = nlohmann::json::parse(fixed.out)["working"]["vertices"].get<int>();
+  const int n_auto = nlohmann::json::parse(autom.out)["working"]["vertices"].get<int>();
+  EXPECT_GT(n_fixed, 20000);
+  EXPECT_GT(n_auto, 2930);
+  EXPECT_LT(n_auto, 3 * 2930);
+  const RunResult bad = run_cli("info " + quoted(test::bundled_spot()) + " --resolution-mode coarse");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("resolution-mode"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, MissingFileIsExitTwoNamingTheFile) {
   const RunResult r = run_cli("info /nonexistent/dir/model.obj");
   EXPECT_EQ(r.exit_code, 2);

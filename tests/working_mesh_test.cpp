@@ -149,6 +149,67 @@ TEST(WorkingMesh, StanfordBunnyOpenKeepsItsHoles) {
   EXPECT_LE(w.mesh.num_vertices(), 40000);
 }
 
+// ResolutionMode::kAuto (docs/method.md §1): between diag / resolution and diag / 60, following
+// the input's median edge length where nothing bends sharply.
+double median_edge(const TriMesh& m) {
+  const EdgeTopology topo(m);
+  std::vector<double> l;
+  for (const auto& e : topo.edges) l.push_back((m.vertex(e[0]) - m.vertex(e[1])).norm());
+  std::nth_element(l.begin(), l.begin() + (l.size() - 1) / 2, l.end());
+  return l[(l.size() - 1) / 2];
+}
+
+TEST(WorkingMesh, AutoResolutionFollowsTheInputsEdgesBetweenItsBounds) {
+  WorkingMeshOptions fixed, autom;
+  autom.mode = ResolutionMode::kAuto;
+  // A clean sphere of medium density: h is its own median edge, coarser than the fixed default.
+  const TriMesh medium = test::octa_sphere(5);  // 4098 vertices
+  const double diag = bounding_box(medium.V).diagonal();
+  const double h = working_edge_length(medium, autom);
+  EXPECT_DOUBLE_EQ(working_edge_length(medium, fixed), diag / 150.0);
+  EXPECT_GT(h, diag / 150.0);
+  EXPECT_LT(h, diag / kAutoCoarsestResolution);
+  EXPECT_NEAR(h, median_edge(medium), 0.01 * h);
+  const WorkingMesh w = make_working_mesh(medium, autom);
+  EXPECT_DOUBLE_EQ(w.target_edge_length, h);
+  EXPECT_NEAR(w.mean_edge_length, h, 0.2 * h);
+  // Not upsampled: about as many vertices as the input, far fewer than with the fixed default.
+  EXPECT_LT(w.mesh.num_vertices(), 2 * medium.num_vertices());
+  EXPECT_GT(make_working_mesh(medium, fixed).mesh.num_vertices(), 3 * w.mesh.num_vertices());
+  expect_closed_manifold_like(medium, w.mesh);
+  // Very coarse input: no coarser than diag / 60. Dense input: the fixed resolution.
+  const TriMesh coarse = test::octa_sphere(2), dense = test::octa_sphere(7);
+  EXPECT_DOUBLE_EQ(working_edge_length(coarse, autom),
+                   bounding_box(coarse.V).diagonal() / kAutoCoarsestResolution);
+  EXPECT_DOUBLE_EQ(working_edge_length(dense, autom), working_edge_length(dense, fixed));
+  // A resolution below 60 is both bounds.
+  autom.resolution = 30.0;
+  EXPECT_DOUBLE_EQ(working_edge_length(coarse, autom), bounding_box(coarse.V).diagonal() / 30.0);
+}
+
+TEST(WorkingMesh, AutoResolutionKeepsAThinTubeSeveralEdgesAround) {
+  // A long thin tube, finely divided around (64) but with long rows (0.5) along: the median edge
+  // is long, but the surface bends 2 pi / 64 between neighbouring faces, radius 0.1; h is then
+  // that radius times 1 rad, so the tube keeps over 6 edges around.
+  const double r = 0.1;
+  const TriMesh tube = test::alternating_cylinder(64, 20, r, 10.0);
+  WorkingMeshOptions autom;
+  autom.mode = ResolutionMode::kAuto;
+  const double h = working_edge_length(tube, autom);
+  const double diag = bounding_box(tube.V).diagonal();
+  EXPECT_GT(median_edge(tube), diag / kAutoCoarsestResolution);  // edges alone would allow more
+  EXPECT_NEAR(h, r, 0.05 * r);
+  const WorkingMesh w = make_working_mesh(tube, autom);
+  // Boundary vertices of one end: a ring of at least 6 edges.
+  const TriMesh& m = w.mesh;
+  const EdgeTopology topo(m);
+  int ring = 0;
+  for (int e = 0; e < topo.num_edges(); ++e)
+    if (topo.is_boundary_edge(e) && m.vertex(topo.edges[e][0]).z() < 0.0) ++ring;
+  EXPECT_GE(ring, 6);
+  EXPECT_EQ(mesh_topology(m).boundary_loops, 2);
+}
+
 TEST(WorkingMesh, NoRemeshReturnsTheInput) {
   const TriMesh sphere = test::octa_sphere(3);
   WorkingMeshOptions o;
