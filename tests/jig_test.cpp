@@ -161,6 +161,14 @@ TEST(Jig, TorusKnotStandingOnItsSideAndFlat) {
       EXPECT_GT(hi->post_radius_base_mm, lo->post_radius_base_mm);
     }
     EXPECT_GT(jig.volume_mm3, 0.0);
+    // Written as STL (single precision) and read back, it is still a valid solid.
+    const std::filesystem::path stl = test::temp_dir("jig_knot") / "jig.stl";
+    write_stl(stl, jig.solid);
+    const SolidCheck back = check_solid(weld(read_mesh(stl).mesh));
+    EXPECT_TRUE(back.valid()) << back.problem();
+    EXPECT_EQ(back.components, 1);
+    EXPECT_NEAR(back.volume, jig.volume_mm3, 1e-6 * jig.volume_mm3);
+    std::filesystem::remove_all(stl.parent_path());
   }
 }
 
@@ -192,10 +200,16 @@ TEST(Jig, PackHasAJigThatHoldsItsWire) {
   const std::string md = slurp(d / "pack" / "report.md");
   EXPECT_NE(md.find("| J1 |"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(d / "pack" / "jig.svg"));
-  // jig.obj has the solid's vertices exactly; jig.stl the same triangles in single precision.
+  // jig.obj and jig.stl hold the same triangles, with vertices already at single precision.
   const TriMesh solid = read_mesh(d / "pack" / "jig.obj").mesh;
   const TriMesh stl = weld(read_mesh(d / "pack" / "jig.stl").mesh);
   EXPECT_EQ(stl.num_faces(), solid.num_faces());
+  {
+    // Read back at single precision, jig.stl itself is a closed manifold solid.
+    const SolidCheck back = check_solid(stl);
+    EXPECT_TRUE(back.valid()) << back.problem();
+    EXPECT_EQ(back.components, 1);
+  }
   EXPECT_NEAR(test::signed_volume(stl), j["volume_mm3"].get<double>(),
               1e-4 * j["volume_mm3"].get<double>());
   const ClosedBSpline wire = read_curve_file(d / "pack" / "wire.obj").spline;

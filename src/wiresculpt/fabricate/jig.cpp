@@ -424,7 +424,7 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
                         format_fixed(jig.footprint_mm[1], 0) + " mm) is larger than the " +
                         format_fixed(o.bed_mm, 0) +
                         " mm bed: cut it in the slicer, or print the sculpture smaller");
-  jig.solid = solid_union(parts);
+  jig.solid = float_safe_solid(solid_union(parts));
   progress.report("jig", 0.95);
   const SolidCheck check = check_solid(jig.solid);
   if (!check.valid()) throw SolverError("jig: the solid came out " + check.problem());

@@ -9,8 +9,11 @@
 #include <CGAL/Polygon_mesh_processing/repair.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/boost/graph/helpers.h>
 
+#include <cmath>
+#include <algorithm>
 #include <map>
 #include <vector>
 
@@ -70,6 +73,32 @@ TriMesh from_cgal(const M& m) {
   return out;
 }
 
+// Collapses edges shorter than `shortest` to their midpoints, shortest first, where the collapse
+// keeps the surface a manifold (the link condition); repeated until none is left that can go.
+void collapse_short_edges(Mesh& m, double shortest) {
+  const double limit = shortest * shortest;
+  auto length2 = [&](Mesh::Edge_index e) {
+    return CGAL::squared_distance(m.point(m.vertex(e, 0)), m.point(m.vertex(e, 1)));
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<std::pair<double, Mesh::Edge_index>> queue;
+    for (auto e : m.edges())
+      if (length2(e) < limit) queue.emplace_back(length2(e), e);
+    std::sort(queue.begin(), queue.end());
+    for (const auto& [l2, e] : queue) {
+      if (m.is_removed(e) || length2(e) >= limit) continue;
+      if (!CGAL::Euler::does_satisfy_link_condition(e, m)) continue;
+      const auto h = m.halfedge(e);
+      const Kernel::Point_3 mid = CGAL::midpoint(m.point(m.source(h)), m.point(m.target(h)));
+      const auto v = CGAL::Euler::collapse_edge(e, m);
+      m.point(v) = mid;
+      changed = true;
+    }
+  }
+  m.collect_garbage();
+}
+
 bool boxes_apart(const BoundingBox& a, const BoundingBox& b) {
   for (int k = 0; k < 3; ++k)
     if (a.max[k] < b.min[k] || b.max[k] < a.min[k]) return true;
@@ -89,6 +118,7 @@ std::string SolidCheck::problem() const {
   add(!manifold, "not manifold");
   add(!outward, "not outward-oriented");
   add(self_intersecting, "self-intersecting");
+  if (degenerate_faces > 0) add(true, (std::to_string(degenerate_faces) + " degenerate faces").c_str());
   return s;
 }
 
@@ -106,6 +136,7 @@ SolidCheck check_solid(const TriMesh& mesh) {
   PMP::non_manifold_vertices(m, std::back_inserter(pinched));
   c.manifold = pinched.empty();
   c.self_intersecting = PMP::does_self_intersect(m);
+  for (auto f : m.faces()) c.degenerate_faces += PMP::is_degenerate_triangle_face(f, m) ? 1 : 0;
   auto fcc = m.add_property_map<Mesh::Face_index, std::size_t>("f:cc").first;
   c.components = static_cast<int>(PMP::connected_components(m, fcc));
   if (c.closed) {
@@ -113,6 +144,47 @@ SolidCheck check_solid(const TriMesh& mesh) {
     c.outward = c.volume > 0.0 && PMP::is_outward_oriented(m);
   }
   return c;
+}
+
+TriMesh weld_equal_vertices(const TriMesh& mesh) {
+  std::map<std::array<double, 3>, int> index;
+  TriMesh out;
+  std::vector<int> remap(static_cast<size_t>(mesh.num_vertices()));
+  std::vector<Vec3> kept;
+  for (int i = 0; i < mesh.num_vertices(); ++i) {
+    const Vec3 p = mesh.vertex(i);
+    const auto [it, added] = index.try_emplace({p.x(), p.y(), p.z()}, static_cast<int>(kept.size()));
+    if (added) kept.push_back(p);
+    remap[i] = it->second;
+  }
+  out.V.resize(static_cast<Eigen::Index>(kept.size()), 3);
+  for (size_t i = 0; i < kept.size(); ++i)
+    out.V.row(static_cast<Eigen::Index>(i)) = kept[i].transpose();
+  out.F.resize(mesh.F.rows(), 3);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) out.F(f, k) = remap[mesh.F(f, k)];
+  return out;
+}
+
+TriMesh float_safe_solid(const TriMesh& solid, double min_edge_mm) {
+  Mesh m = to_cgal<Mesh>(solid);
+  const double cap = std::cos(179.0 * CGAL_PI / 180.0), needle = 1e4;
+  std::string last;
+  // Each pass collapses edges twice as long as the last; the first is enough for the jigs tried.
+  for (int pass = 0; pass < 4; ++pass) {
+    const double shortest = min_edge_mm * (1 << pass);
+    collapse_short_edges(m, shortest);
+    if (pass > 0) PMP::experimental::remove_almost_degenerate_faces(m, cap, needle, shortest);
+    m.collect_garbage();
+    TriMesh out = from_cgal(m);
+    for (Eigen::Index i = 0; i < out.V.size(); ++i)
+      out.V.data()[i] = static_cast<double>(static_cast<float>(out.V.data()[i]));
+    out = weld_equal_vertices(out);
+    const SolidCheck c = check_solid(out);
+    if (c.valid()) return out;
+    last = c.problem();
+  }
+  throw SolverError("solid: rounded to single precision it stays " + last);
 }
 
 TriMesh concatenate_meshes(std::span<const TriMesh> parts) {
