@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.h"
@@ -170,6 +171,58 @@ TEST(Jig, TorusKnotStandingOnItsSideAndFlat) {
     EXPECT_NEAR(back.volume, jig.volume_mm3, 1e-6 * jig.volume_mm3);
     std::filesystem::remove_all(stl.parent_path());
   }
+}
+
+// A plate larger than the bed is cut into labelled parts: each fits the bed and is one closed,
+// manifold solid (also read back from STL), the parts do not overlap, lie within the whole, and
+// together are the whole less the cuts' and keys' clearance and the engraved labels.
+TEST(Jig, SplitsAPlateLargerThanTheBed) {
+  const ClosedBSpline knot = torus_knot(1.0);
+  JigOptions o;
+  const Jig whole = make_jig(knot, Vec3::UnitZ(), o);
+  ASSERT_TRUE(whole.fits_bed);
+  ASSERT_TRUE(whole.pieces.empty());
+  o.bed_mm = 70.0;
+  ASSERT_GT(std::max(whole.footprint_mm[0], whole.footprint_mm[1]), o.bed_mm);
+  const Jig jig = make_jig(knot, Vec3::UnitZ(), o);
+  EXPECT_FALSE(jig.fits_bed);
+  ASSERT_GE(jig.parts, 2);
+  ASSERT_EQ(static_cast<int>(jig.pieces.size()), jig.parts);
+  EXPECT_EQ(jig.supports.size(), whole.supports.size());
+  std::set<std::string> labels;
+  std::vector<int> held(jig.supports.size(), 0);
+  double sum = 0.0, engraved = 0.0;
+  std::vector<TriMesh> solids;
+  for (const JigPart& p : jig.pieces) {
+    SCOPED_TRACE("part " + p.label);
+    labels.insert(p.label);
+    const BoundingBox b = bounding_box(p.solid.V);
+    EXPECT_LE(b.extent().x(), o.bed_mm);
+    EXPECT_LE(b.extent().y(), o.bed_mm);
+    const SolidCheck c = check_solid(p.solid);
+    EXPECT_TRUE(c.valid()) << c.problem();
+    EXPECT_EQ(c.components, 1);
+    const std::filesystem::path stl = test::temp_dir("jig_part") / "part.stl";
+    write_stl(stl, p.solid);
+    const SolidCheck back = check_solid(weld(read_mesh(stl).mesh));
+    EXPECT_TRUE(back.valid()) << back.problem();
+    std::filesystem::remove_all(stl.parent_path());
+    EXPECT_GT(p.label_mm3, 0.0);
+    for (int s : p.supports) ++held[s];
+    sum += c.volume;
+    engraved += p.label_mm3;
+    solids.push_back(p.solid);
+  }
+  EXPECT_EQ(labels.size(), jig.pieces.size());
+  for (int n : held) EXPECT_EQ(n, 1);  // every post on exactly one part
+  // Apart from each other, inside the whole (nothing sticks out of it), and the whole less the
+  // clearance and the labels.
+  const TriMesh together = concatenate_meshes(solids);
+  EXPECT_FALSE(check_solid(together).self_intersecting);
+  EXPECT_NEAR(check_solid(solid_difference(together, whole.solid)).volume, 0.0,
+              1e-4 * whole.volume_mm3);
+  EXPECT_GT(jig.key_clearance_mm3, 0.0);
+  EXPECT_NEAR(sum, whole.volume_mm3 - jig.key_clearance_mm3 - engraved, 1e-4 * whole.volume_mm3);
 }
 
 TEST(Jig, PackHasAJigThatHoldsItsWire) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <tuple>
 
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/core/format.h"
@@ -340,6 +341,306 @@ void clip_meshes(const ClosedBSpline& wire, const JigSupport& s, double grip, co
   }
 }
 
+// ---- Splitting a plate larger than the bed (docs/method.md §10) ----
+
+// Capitals 5 wide and 7 high, top row first; '#' is engraved.
+constexpr const char* kGlyphs[26][7] = {
+    {".###.", "#...#", "#...#", "#####", "#...#", "#...#", "#...#"},  // A
+    {"####.", "#...#", "#...#", "####.", "#...#", "#...#", "####."},  // B
+    {".###.", "#...#", "#....", "#....", "#....", "#...#", ".###."},  // C
+    {"####.", "#...#", "#...#", "#...#", "#...#", "#...#", "####."},  // D
+    {"#####", "#....", "#....", "####.", "#....", "#....", "#####"},  // E
+    {"#####", "#....", "#....", "####.", "#....", "#....", "#...."},  // F
+    {".###.", "#...#", "#....", "#.###", "#...#", "#...#", ".####"},  // G
+    {"#...#", "#...#", "#...#", "#####", "#...#", "#...#", "#...#"},  // H
+    {".###.", "..#..", "..#..", "..#..", "..#..", "..#..", ".###."},  // I
+    {"..###", "...#.", "...#.", "...#.", "...#.", "#..#.", ".##.."},  // J
+    {"#...#", "#..#.", "#.#..", "##...", "#.#..", "#..#.", "#...#"},  // K
+    {"#....", "#....", "#....", "#....", "#....", "#....", "#####"},  // L
+    {"#...#", "##.##", "#.#.#", "#.#.#", "#...#", "#...#", "#...#"},  // M
+    {"#...#", "##..#", "#.#.#", "#..##", "#...#", "#...#", "#...#"},  // N
+    {".###.", "#...#", "#...#", "#...#", "#...#", "#...#", ".###."},  // O
+    {"####.", "#...#", "#...#", "####.", "#....", "#....", "#...."},  // P
+    {".###.", "#...#", "#...#", "#...#", "#.#.#", "#..#.", ".##.#"},  // Q
+    {"####.", "#...#", "#...#", "####.", "#.#..", "#..#.", "#...#"},  // R
+    {".####", "#....", "#....", ".###.", "....#", "....#", "####."},  // S
+    {"#####", "..#..", "..#..", "..#..", "..#..", "..#..", "..#.."},  // T
+    {"#...#", "#...#", "#...#", "#...#", "#...#", "#...#", ".###."},  // U
+    {"#...#", "#...#", "#...#", "#...#", "#...#", ".#.#.", "..#.."},  // V
+    {"#...#", "#...#", "#...#", "#.#.#", "#.#.#", "#.#.#", ".#.#."},  // W
+    {"#...#", "#...#", ".#.#.", "..#..", ".#.#.", "#...#", "#...#"},  // X
+    {"#...#", "#...#", ".#.#.", "..#..", "..#..", "..#..", "..#.."},  // Y
+    {"#####", "....#", "...#.", "..#..", ".#...", "#....", "#####"},  // Z
+};
+constexpr double kCell = 1.5;       // a glyph's pixel, mm
+constexpr double kEngrave = 0.8;    // engraving depth, mm
+constexpr double kTabLength = 8.0;  // how far a key's tab reaches into the next tile
+constexpr double kTabWidth = 10.0;
+
+std::string part_label(int k) {
+  std::string s;
+  if (k >= 26) s += static_cast<char>('A' + k / 26 - 1);
+  s += static_cast<char>('A' + k % 26);
+  return s;
+}
+
+// A rectangle in the plate's (e1, e2) coordinates.
+struct Rect {
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  void add(double x, double y) {
+    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  }
+  bool meets(const Rect& o, double margin) const {
+    return x0 - margin < o.x1 && o.x0 - margin < x1 && y0 - margin < o.y1 && o.y0 - margin < y1;
+  }
+  double lo(int axis) const { return axis == 0 ? x0 : y0; }
+  double hi(int axis) const { return axis == 0 ? x1 : y1; }
+  double area() const { return (x1 - x0) * (y1 - y0); }
+};
+
+// A post with its clip: the solid, where it meets the plate (its foot: the part below the plate
+// top + 0.5 mm, seen from above) and all it covers seen from above.
+struct Held {
+  TriMesh solid;
+  Rect foot, reach;
+  double base[2] = {0.0, 0.0};
+};
+
+// Cut positions along one axis of the plate [lo, hi] so that each tile, with a tab reaching past
+// its far cut and the posts standing on it, spans at most bed; no cut within 1 mm of a foot.
+// Returns false when no such cuts exist.
+bool choose_cuts(double lo, double hi, int axis, const std::vector<Held>& held, double bed,
+                 double key, std::vector<double>& cuts) {
+  double start = lo;
+  for (int guard = 0; guard < 1000; ++guard) {
+    auto extent = [&](double from, double to, double far_end) {
+      double a = from, b = far_end;
+      for (const Held& h : held)
+        if (h.base[axis] >= from && h.base[axis] < to)
+          a = std::min(a, h.reach.lo(axis)), b = std::max(b, h.reach.hi(axis));
+      return b - a;
+    };
+    if (extent(start, INFINITY, hi) <= bed) return true;
+    bool found = false;
+    for (double c = start + bed - key - 0.5; c > start + key + 5.0; c -= 0.5) {
+      bool clear = true;
+      for (const Held& h : held)
+        clear = clear && !(h.foot.lo(axis) - 1.0 < c && c < h.foot.hi(axis) + 1.0);
+      if (!clear || extent(start, c, c + key) > bed) continue;
+      cuts.push_back(c);
+      start = c;
+      found = true;
+      break;
+    }
+    if (!found) return false;
+  }
+  return false;
+}
+
+// A box over a rectangle of the plate, from height z0 to z1 along up.
+TriMesh plate_box(const Rect& r, double z0, double z1, const Vec3& e1, const Vec3& e2,
+                  const Vec3& up) {
+  const Vec3 axes[3] = {e1, e2, up};
+  const Vec3 centre = 0.5 * (r.x0 + r.x1) * e1 + 0.5 * (r.y0 + r.y1) * e2 + 0.5 * (z0 + z1) * up;
+  return box(centre, axes, Vec3(0.5 * (r.x1 - r.x0), 0.5 * (r.y1 - r.y0), 0.5 * (z1 - z0)));
+}
+
+// The engraving of a label whose glyphs start at (x, y) (lower left, seen from the side it is
+// read from), between heights z0 and z1; mirrored along e1 when read from below. Its volume is
+// in volume.
+TriMesh label_cutter(const std::string& label, double x, double y, bool mirrored, double z0,
+                     double z1, double depth, const Vec3& e1, const Vec3& e2, const Vec3& up,
+                     double& volume) {
+  std::vector<TriMesh> runs;
+  volume = 0.0;
+  const double width = label.size() * 6.0 * kCell - kCell;
+  for (size_t k = 0; k < label.size(); ++k)
+    for (int row = 0; row < 7; ++row) {
+      const char* bits = kGlyphs[label[k] - 'A'][row];
+      for (int col = 0; col < 5;) {
+        if (bits[col] != '#') {
+          ++col;
+          continue;
+        }
+        int end = col;
+        while (end < 5 && bits[end] == '#') ++end;
+        double a = (k * 6 + col) * kCell, b = (k * 6 + end) * kCell;
+        if (mirrored) std::tie(a, b) = std::make_pair(width - b, width - a);
+        // A little wider than the pixels, so runs meeting only corner to corner overlap (a
+        // union touching along an edge only would not be a manifold).
+        Rect r;
+        r.add(x + a - 0.1, y + (6 - row) * kCell);
+        r.add(x + b + 0.1, y + (7 - row) * kCell);
+        runs.push_back(plate_box(r, z0, z1, e1, e2, up));
+        col = end;
+      }
+    }
+  TriMesh cutter = solid_union(runs);
+  volume = check_solid(cutter).volume * depth / (z1 - z0);
+  return cutter;
+}
+
+Rect intersection(const Rect& a, const Rect& b) {
+  Rect r;
+  r.x0 = std::max(a.x0, b.x0), r.x1 = std::min(a.x1, b.x1);
+  r.y0 = std::max(a.y0, b.y0), r.y1 = std::min(a.y1, b.y1);
+  if (r.x1 < r.x0 || r.y1 < r.y0) r.x1 = r.x0, r.y1 = r.y0;
+  return r;
+}
+
+Rect label_rect(const std::string& label, double x, double y) {
+  Rect r;
+  r.add(x - 0.1, y);
+  r.add(x + label.size() * 6.0 * kCell - kCell + 0.1, y + 7.0 * kCell);
+  return r;
+}
+
+// The plate [lo1, hi1] x [lo2, hi2] (top at plate_top) cut into tiles that fit the bed, each
+// with its posts; fills jig.pieces and jig.key_clearance_mm3.
+void split_plate(Jig& jig, const std::vector<Held>& held, const Rect& plate, double plate_top,
+                 const JigOptions& o, const Vec3& e1, const Vec3& e2, const Vec3& up,
+                 const Progress& progress) {
+  const double key = kTabLength + o.clearance_mm;
+  std::vector<double> cuts[2];
+  for (int axis = 0; axis < 2; ++axis)
+    if (!choose_cuts(plate.lo(axis), plate.hi(axis), axis, held, o.bed_mm, key, cuts[axis]))
+      throw SolverError("jig: the plate (" + format_fixed(jig.footprint_mm[0], 0) + " x " +
+                        format_fixed(jig.footprint_mm[1], 0) + " mm) cannot be cut into parts " +
+                        "that fit the " + format_fixed(o.bed_mm, 0) +
+                        " mm bed without cutting through a post; print the sculpture smaller");
+  std::vector<double> lines[2];
+  for (int axis = 0; axis < 2; ++axis) {
+    lines[axis].push_back(plate.lo(axis));
+    lines[axis].insert(lines[axis].end(), cuts[axis].begin(), cuts[axis].end());
+    lines[axis].push_back(plate.hi(axis));
+  }
+  const int nx = static_cast<int>(lines[0].size()) - 1, ny = static_cast<int>(lines[1].size()) - 1;
+  const double g = o.clearance_mm, cl = o.clearance_mm, t = o.plate_thickness_mm;
+  const double z0 = plate_top - t, z1 = plate_top;
+  auto tile_index = [&](int i, int j) { return j * nx + i; };
+  std::vector<Rect> tiles(static_cast<size_t>(nx * ny));
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      Rect& r = tiles[tile_index(i, j)];
+      r.add(lines[0][i] + (i > 0 ? 0.5 * g : 0.0), lines[1][j] + (j > 0 ? 0.5 * g : 0.0));
+      r.add(lines[0][i + 1] - (i + 1 < nx ? 0.5 * g : 0.0),
+            lines[1][j + 1] - (j + 1 < ny ? 0.5 * g : 0.0));
+    }
+  // Keys: on each cut between two tiles, a tab of the lower tile into a slot of the upper one.
+  struct Key {
+    int owner, other;
+    Rect tab, slot;
+  };
+  std::vector<Key> keys;
+  std::vector<Rect> taken;  // tab and slot areas, for later keys and labels
+  for (int axis = 0; axis < 2; ++axis)
+    for (int j = 0; j < (axis == 0 ? ny : nx); ++j)
+      for (int c = 1; c + 1 < static_cast<int>(lines[axis].size()); ++c) {
+        const int other_axis = 1 - axis;
+        const double at = lines[axis][c];
+        const double a = lines[other_axis][j], b = lines[other_axis][j + 1];
+        const double mid = 0.5 * (a + b), room = 0.5 * (b - a) - 0.5 * kTabWidth - cl - 3.0;
+        bool placed = false;
+        for (int step = 0; !placed && (step + 1) / 2 <= room; ++step) {
+          const double u = mid + (step % 2 ? -1.0 : 1.0) * ((step + 1) / 2);
+          Key k;
+          const int i0 = axis == 0 ? c - 1 : j, j0 = axis == 0 ? j : c - 1;
+          k.owner = tile_index(i0, j0);
+          k.other = axis == 0 ? tile_index(i0 + 1, j0) : tile_index(i0, j0 + 1);
+          auto span = [&](double along0, double along1, double across0, double across1) {
+            Rect r;
+            if (axis == 0)
+              r.add(along0, across0), r.add(along1, across1);
+            else
+              r.add(across0, along0), r.add(across1, along1);
+            return r;
+          };
+          k.tab =
+              span(at - 0.5 * g - 1.0, at + kTabLength, u - 0.5 * kTabWidth, u + 0.5 * kTabWidth);
+          k.slot = span(at, at + kTabLength + cl, u - 0.5 * kTabWidth - cl,
+                        u + 0.5 * kTabWidth + cl);
+          bool clear = true;
+          for (const Held& h : held) clear = clear && !h.foot.meets(k.slot, 1.0);
+          for (const Rect& r : taken) clear = clear && !r.meets(k.slot, 1.0);
+          if (!clear) continue;
+          taken.push_back(k.slot);
+          keys.push_back(k);
+          placed = true;
+        }
+        if (!placed)
+          throw SolverError("jig: no room for a key on a cut of the plate between the posts; "
+                            "print the sculpture smaller or on a larger bed");
+      }
+  // The clearance the cuts and keys take: the plate less the tiles, the tabs outside their tile
+  // and the slots inside theirs.
+  double area = plate.area();
+  for (const Rect& r : tiles) area -= r.area();
+  for (const Key& k : keys)
+    area += intersection(k.slot, tiles[k.other]).area() -
+            (k.tab.area() - intersection(k.tab, tiles[k.owner]).area());
+  jig.key_clearance_mm3 = area * t;
+
+  for (int p = 0; p < nx * ny; ++p) {
+    JigPart part;
+    part.label = part_label(p);
+    const Rect& tile = tiles[p];
+    std::vector<TriMesh> pieces{plate_box(tile, z0, z1, e1, e2, up)};
+    std::vector<TriMesh> cutters;
+    for (const Key& k : keys) {
+      if (k.owner == p) pieces.push_back(plate_box(k.tab, z0, z1, e1, e2, up));
+      if (k.other == p) cutters.push_back(plate_box(k.slot, z0 - 1.0, z1 + 1.0, e1, e2, up));
+    }
+    TriMesh plate_part = solid_union(pieces);
+    // The label: on top where no post, clip or key is in the way, else underneath, mirrored.
+    const Rect size = label_rect(part.label, 0.0, 0.0);
+    bool found = false;
+    double lx = 0.0, ly = 0.0;
+    for (double y = tile.y0 + 2.0; y + size.y1 <= tile.y1 - 2.0 && !found; y += 1.0)
+      for (double x = tile.x0 + 2.0; x + size.x1 <= tile.x1 - 2.0 && !found; x += 1.0) {
+        const Rect r = label_rect(part.label, x, y);
+        bool clear = true;
+        for (const Held& h : held) clear = clear && !h.foot.meets(r, 1.5);
+        for (const Rect& k : taken) clear = clear && !k.meets(r, 1.0);
+        if (clear) found = true, lx = x, ly = y;
+      }
+    part.label_on_top = found;
+    if (!found)
+      for (double y = tile.y0 + 2.0; y + size.y1 <= tile.y1 - 2.0 && !found; y += 1.0)
+        for (double x = tile.x0 + 2.0; x + size.x1 <= tile.x1 - 2.0 && !found; x += 1.0) {
+          bool clear = true;
+          for (const Rect& k : taken) clear = clear && !k.meets(label_rect(part.label, x, y), 1.0);
+          if (clear) found = true, lx = x, ly = y;
+        }
+    if (found) {
+      cutters.push_back(part.label_on_top
+                            ? label_cutter(part.label, lx, ly, false, z1 - kEngrave, z1 + 1.0,
+                                           kEngrave, e1, e2, up, part.label_mm3)
+                            : label_cutter(part.label, lx, ly, true, z0 - 1.0, z0 + kEngrave,
+                                           kEngrave, e1, e2, up, part.label_mm3));
+    }
+    for (const TriMesh& c : cutters) plate_part = solid_difference(plate_part, c);
+    std::vector<TriMesh> all{plate_part};
+    for (size_t h = 0; h < held.size(); ++h) {
+      const double bx = held[h].base[0], by = held[h].base[1];
+      if (bx >= tile.x0 && bx <= tile.x1 && by >= tile.y0 && by <= tile.y1) {
+        all.push_back(held[h].solid);
+        part.supports.push_back(static_cast<int>(h));
+      }
+    }
+    part.solid = float_safe_solid(solid_union(all));
+    const SolidCheck check = check_solid(part.solid);
+    if (!check.valid() || check.components != 1)
+      throw SolverError("jig: part " + part.label + " came out " +
+                        (check.valid() ? std::string("in pieces") : check.problem()));
+    part.volume_mm3 = check.volume;
+    part.box = bounding_box(part.solid.V);
+    jig.pieces.push_back(std::move(part));
+    progress.report("jig", 0.95 + 0.05 * (p + 1) / (nx * ny));
+    progress.check_cancel();
+  }
+  jig.parts = nx * ny;
+}
+
 }  // namespace
 
 Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
@@ -419,13 +720,28 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
   jig.footprint_mm[0] = hi1 - lo1;
   jig.footprint_mm[1] = hi2 - lo2;
   jig.fits_bed = std::max(jig.footprint_mm[0], jig.footprint_mm[1]) <= o.bed_mm;
-  if (!jig.fits_bed)
-    jig.notes.push_back("the plate (" + format_fixed(jig.footprint_mm[0], 0) + " x " +
-                        format_fixed(jig.footprint_mm[1], 0) + " mm) is larger than the " +
-                        format_fixed(o.bed_mm, 0) +
-                        " mm bed: cut it in the slicer, or print the sculpture smaller");
   jig.solid = float_safe_solid(solid_union(parts));
   progress.report("jig", 0.95);
+  if (!jig.fits_bed) {
+    std::vector<Held> held(jig.supports.size());
+    for (size_t k = 0; k < held.size(); ++k) {
+      Held& h = held[k];
+      h.solid = parts[k + 1];
+      for (int v = 0; v < h.solid.num_vertices(); ++v) {
+        const Vec3 p = h.solid.vertex(v);
+        h.reach.add(p.dot(e1), p.dot(e2));
+        if (p.dot(up) < plate_top + 0.5) h.foot.add(p.dot(e1), p.dot(e2));
+      }
+      h.base[0] = jig.supports[k].base_mm.dot(e1), h.base[1] = jig.supports[k].base_mm.dot(e2);
+    }
+    Rect plate;
+    plate.add(lo1, lo2), plate.add(hi1, hi2);
+    split_plate(jig, held, plate, plate_top, o, e1, e2, up, progress);
+    jig.notes.push_back("the plate (" + format_fixed(jig.footprint_mm[0], 0) + " x " +
+                        format_fixed(jig.footprint_mm[1], 0) + " mm) is larger than the " +
+                        format_fixed(o.bed_mm, 0) + " mm bed: it is split into " +
+                        std::to_string(jig.parts) + " parts that key together");
+  }
   const SolidCheck check = check_solid(jig.solid);
   if (!check.valid()) throw SolverError("jig: the solid came out " + check.problem());
   jig.volume_mm3 = check.volume;

@@ -51,8 +51,21 @@ struct JigSupport {
   double clearance_mm = 0.0;  // the smallest gap between this post or clip and the wire elsewhere
 };
 
+// One printable part of a jig split to fit the bed (docs/method.md §10): a tile of the base plate
+// with the posts and clips standing on it, keyed to its neighbours (a tab into a slot with the
+// print clearance) and labelled.
+struct JigPart {
+  std::string label;          // "A", "B", ...: engraved in the plate
+  bool label_on_top = true;   // else engraved, mirrored, on the underside (no room on top)
+  TriMesh solid;              // closed, manifold, at single precision, in place in the assembly
+  BoundingBox box;
+  double volume_mm3 = 0.0;
+  double label_mm3 = 0.0;     // the engraving's volume
+  std::vector<int> supports;  // indices into Jig::supports
+};
+
 struct Jig {
-  TriMesh solid;                     // the one solid, outward-oriented
+  TriMesh solid;                     // the one solid (the whole, assembled), outward-oriented
   std::vector<JigSupport> supports;  // by arc length
   double largest_span_mm = 0.0;      // the longest arc between consecutive clip centres
   double span_limit_mm = 0.0;        // the span asked for (or its default)
@@ -62,13 +75,17 @@ struct Jig {
   Vec3 up = Vec3::UnitY();
   double footprint_mm[2] = {0.0, 0.0};  // the plate's sides
   bool fits_bed = false;                // both plate sides within bed_mm
-  int parts = 1;
+  int parts = 1;                        // 1: `solid`; more: `pieces`
+  std::vector<JigPart> pieces;          // when the whole does not fit the bed, the parts
+  double key_clearance_mm3 = 0.0;       // plate volume the cuts and the keys' play take away
   std::vector<std::string> notes;  // what a maker should know (a span that could not be met)
 };
 
 // The jig for a closed wire in mm standing with `up` pointing up. When no place on the wire can
 // take a clip the jig is empty (no supports, parts 0) and a note says why. Progress stage "jig".
-// Throws OptionError for bad options, SolverError when a boolean fails.
+// When the plate is larger than bed_mm it is cut into tiles (planes between the posts' feet, never
+// through a post or clip) that fit the bed with everything standing on them, as `pieces`.
+// Throws OptionError for bad options, SolverError when a boolean fails or the plate cannot be cut.
 Jig make_jig(const ClosedBSpline& wire_mm, const Vec3& up, const JigOptions& options,
              const Progress& progress = {});
 

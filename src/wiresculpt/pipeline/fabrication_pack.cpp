@@ -83,11 +83,14 @@ std::string steps_md(const BendPlan& plan, const nlohmann::json& report) {
 
 namespace {
 
+std::string jig_part_file(const JigPart& p) { return "jig_part_" + p.label + ".stl"; }
+
 // The jig section of report.md: which clip takes which stretch of the wire.
 std::string jig_md(const Jig& jig) {
   std::ostringstream o;
   o << "\n## Jig\n\n"
-    << "`jig.stl` holds the wire while you bend and solder it (picture: `jig.svg`): a base plate, "
+    << (jig.pieces.empty() ? "`jig.stl`" : "The jig")
+    << " holds the wire while you bend and solder it (picture: `jig.svg`): a base plate, "
     << jig.supports.size() << " posts and on each a clip whose groove ("
     << fixed_decimals(jig.groove_diameter_mm, 2)
     << " mm) takes the wire; press the wire in from above and it snaps in. It is in the wire's "
@@ -97,6 +100,22 @@ std::string jig_md(const Jig& jig) {
     << " mm, longest unsupported stretch " << fixed_decimals(jig.largest_span_mm, 1)
     << " mm (limit " << fixed_decimals(jig.span_limit_mm, 1) << " mm).\n\n";
   for (const std::string& n : jig.notes) o << "Note: " << n << ".\n\n";
+  if (!jig.pieces.empty()) {
+    o << "It is printed in " << jig.pieces.size()
+      << " parts, each with its letter engraved in the plate; a tab on one part goes into the "
+         "slot of the next. Lay them out as in `jig.obj` (the whole, assembled):\n\n"
+      << "| part | file | clips | size (mm) | label |\n|---|---|---|---|---|\n";
+    for (const JigPart& p : jig.pieces) {
+      o << "| " << p.label << " | `" << jig_part_file(p) << "` | ";
+      for (size_t k = 0; k < p.supports.size(); ++k)
+        o << (k ? ", " : "") << "J" << p.supports[k] + 1;
+      const Vec3 e = p.box.extent();
+      o << " | " << fixed_decimals(e.x(), 0) << " x " << fixed_decimals(e.y(), 0) << " x "
+        << fixed_decimals(e.z(), 0) << " | " << (p.label_on_top ? "on top" : "underneath")
+        << " |\n";
+    }
+    o << "\n";
+  }
   o << "Clips in order along the wire (mm of wire from the START mark, as in steps.md):\n\n"
     << "| clip | at (mm of wire) | holds from | to | position | post height |\n"
     << "|---|---|---|---|---|---|\n";
@@ -121,8 +140,23 @@ nlohmann::json jig_json(const Jig& jig, const JigOptions& o) {
                         {"post_radius_base_mm", s.post_radius_base_mm},
                         {"post_radius_top_mm", s.post_radius_top_mm},
                         {"clearance_mm", s.clearance_mm}});
+  nlohmann::json pieces = nlohmann::json::array(), files = nlohmann::json::array();
+  for (const JigPart& p : jig.pieces) {
+    files.push_back(jig_part_file(p));
+    pieces.push_back({{"label", p.label},
+                      {"file", jig_part_file(p)},
+                      {"label_on_top", p.label_on_top},
+                      {"supports", p.supports},
+                      {"volume_mm3", p.volume_mm3},
+                      {"bounding_box_mm", {{"min", json_vec(p.box.min)}, {"max", json_vec(p.box.max)}}},
+                      {"triangles", p.solid.num_faces()}});
+  }
+  if (jig.pieces.empty()) files.push_back("jig.stl");
   return {{"made", true},
-          {"file", "jig.stl"},
+          {"file", jig.pieces.empty() ? nlohmann::json("jig.stl") : nlohmann::json(nullptr)},
+          {"files", files},
+          {"part_list", pieces},
+          {"key_clearance_mm3", jig.key_clearance_mm3},
           {"exact_file", "jig.obj"},
           {"picture", "jig.svg"},
           {"supports", supports},
@@ -443,7 +477,8 @@ nlohmann::json write_fabrication_pack(const ClosedBSpline& wire, const Fabricati
   for (const auto& [name, text] : texts) write_file_atomically(dir / name, text);
   write_stl(dir / "tube.stl", f.tube);
   if (jig) {
-    write_stl(dir / "jig.stl", jig->solid);
+    if (jig->pieces.empty()) write_stl(dir / "jig.stl", jig->solid);
+    for (const JigPart& p : jig->pieces) write_stl(dir / jig_part_file(p), p.solid);
     write_obj(dir / "jig.obj", jig->solid);
   }
   write_obj(dir / "tube.obj", f.tube);
