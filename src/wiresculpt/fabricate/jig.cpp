@@ -496,18 +496,16 @@ Rect label_rect(const std::string& label, double x, double y) {
 }
 
 // The plate [lo1, hi1] x [lo2, hi2] (top at plate_top) cut into tiles that fit the bed, each
-// with its posts; fills jig.pieces and jig.key_clearance_mm3.
-void split_plate(Jig& jig, const std::vector<Held>& held, const Rect& plate, double plate_top,
+// with its posts; fills jig.pieces and jig.key_clearance_mm3. Returns false (and leaves the jig
+// as it was) when no cuts between the posts' feet, or no room for a key, make parts that fit.
+bool split_plate(Jig& jig, const std::vector<Held>& held, const Rect& plate, double plate_top,
                  const JigOptions& o, const Vec3& e1, const Vec3& e2, const Vec3& up,
                  const Progress& progress) {
   const double key = kTabLength + o.clearance_mm;
   std::vector<double> cuts[2];
   for (int axis = 0; axis < 2; ++axis)
     if (!choose_cuts(plate.lo(axis), plate.hi(axis), axis, held, o.bed_mm, key, cuts[axis]))
-      throw SolverError("jig: the plate (" + format_fixed(jig.footprint_mm[0], 0) + " x " +
-                        format_fixed(jig.footprint_mm[1], 0) + " mm) cannot be cut into parts " +
-                        "that fit the " + format_fixed(o.bed_mm, 0) +
-                        " mm bed without cutting through a post; print the sculpture smaller");
+      return false;
   std::vector<double> lines[2];
   for (int axis = 0; axis < 2; ++axis) {
     lines[axis].push_back(plate.lo(axis));
@@ -567,9 +565,7 @@ void split_plate(Jig& jig, const std::vector<Held>& held, const Rect& plate, dou
           keys.push_back(k);
           placed = true;
         }
-        if (!placed)
-          throw SolverError("jig: no room for a key on a cut of the plate between the posts; "
-                            "print the sculpture smaller or on a larger bed");
+        if (!placed) return false;
       }
   // The clearance the cuts and keys take: the plate less the tiles, the tabs outside their tile
   // and the slots inside theirs.
@@ -639,6 +635,7 @@ void split_plate(Jig& jig, const std::vector<Held>& held, const Rect& plate, dou
     progress.check_cancel();
   }
   jig.parts = nx * ny;
+  return true;
 }
 
 }  // namespace
@@ -736,11 +733,15 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
     }
     Rect plate;
     plate.add(lo1, lo2), plate.add(hi1, hi2);
-    split_plate(jig, held, plate, plate_top, o, e1, e2, up, progress);
-    jig.notes.push_back("the plate (" + format_fixed(jig.footprint_mm[0], 0) + " x " +
-                        format_fixed(jig.footprint_mm[1], 0) + " mm) is larger than the " +
-                        format_fixed(o.bed_mm, 0) + " mm bed: it is split into " +
-                        std::to_string(jig.parts) + " parts that key together");
+    const std::string plate_is = "the plate (" + format_fixed(jig.footprint_mm[0], 0) + " x " +
+                                 format_fixed(jig.footprint_mm[1], 0) + " mm) is larger than the " +
+                                 format_fixed(o.bed_mm, 0) + " mm bed";
+    if (split_plate(jig, held, plate, plate_top, o, e1, e2, up, progress))
+      jig.notes.push_back(plate_is + ": it is split into " + std::to_string(jig.parts) +
+                          " parts that key together");
+    else
+      jig.notes.push_back(plate_is + " and cannot be cut between its posts into parts that fit: "
+                          "cut it in the slicer, or print the sculpture smaller");
   }
   const SolidCheck check = check_solid(jig.solid);
   if (!check.valid()) throw SolverError("jig: the solid came out " + check.problem());
