@@ -1,7 +1,9 @@
-# Renders a pack's jig with its wire (jig.stl and tube.stl) to a PNG with Blender's workbench
+# Renders a pack's jig with its wire (jig.stl, or its parts jig_part_*.stl, and tube.stl) to a PNG with Blender's workbench
 # engine, for docs/fabricate.md. Run by scripts/doc-images.sh:
 #   blender -b --python scripts/render_jig.py -- PACK OUT.png [y|z]
+import glob
 import math
+import os
 import sys
 
 import bpy
@@ -26,7 +28,10 @@ def load(path, rgb):
     return obj
 
 
-jig = load(pack + "/jig.stl", (0.78, 0.78, 0.72))
+whole = pack + "/jig.stl"
+files = [whole] if os.path.exists(whole) else sorted(glob.glob(pack + "/jig_part_*.stl"))
+shades = [(0.78, 0.78, 0.72), (0.62, 0.70, 0.80)]  # parts alternate, to tell them apart
+jigs = [load(f, shades[i % 2]) for i, f in enumerate(files)]
 load(pack + "/tube.stl", (0.65, 0.08, 0.08))
 bpy.context.view_layer.update()
 scene = bpy.context.scene
@@ -36,8 +41,8 @@ scene.display.shading.light = "STUDIO"
 scene.world = bpy.data.worlds.new("w")
 scene.world.color = (1.0, 1.0, 1.0)
 scene.render.resolution_x, scene.render.resolution_y = 800, 640
-corners = [jig.matrix_world @ mathutils.Vector(c) for c in jig.bound_box]
-centre = sum(corners, mathutils.Vector()) / 8.0
+corners = [j.matrix_world @ mathutils.Vector(c) for j in jigs for c in j.bound_box]
+centre = sum(corners, mathutils.Vector()) / len(corners)
 radius = max((c - centre).length for c in corners)
 cam = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
 scene.collection.objects.link(cam)

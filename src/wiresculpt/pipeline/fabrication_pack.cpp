@@ -104,7 +104,7 @@ std::string jig_md(const Jig& jig) {
     o << "It is printed in " << jig.pieces.size()
       << " parts, each with its letter engraved in the plate; a tab on one part goes into the "
          "slot of the next. Lay them out as in `jig.obj` (the whole, assembled):\n\n"
-      << "| part | file | clips | size (mm) | label |\n|---|---|---|---|---|\n";
+      << "| part | file | clips | size x × y × z (mm) | label |\n|---|---|---|---|---|\n";
     for (const JigPart& p : jig.pieces) {
       o << "| " << p.label << " | `" << jig_part_file(p) << "` | ";
       for (size_t k = 0; k < p.supports.size(); ++k)
