@@ -73,8 +73,29 @@ TriMesh from_cgal(const M& m) {
   return out;
 }
 
+// Whether moving both ends of h to `to` turns a face that keeps its three corners over (its
+// normal reversed or lost): such a collapse would fold the surface into itself.
+bool folds(const Mesh& m, Mesh::Halfedge_index h, const Kernel::Point_3& to) {
+  const auto f0 = m.face(h), f1 = m.face(m.opposite(h));
+  for (const auto v : {m.source(h), m.target(h)})
+    for (const auto f : CGAL::faces_around_target(m.halfedge(v), m)) {
+      if (f == Mesh::null_face() || f == f0 || f == f1) continue;
+      std::array<Kernel::Point_3, 3> before, after;
+      int k = 0;
+      for (const auto w : CGAL::vertices_around_face(m.halfedge(f), m)) {
+        before[k] = m.point(w);
+        after[k] = (w == m.source(h) || w == m.target(h)) ? to : m.point(w);
+        ++k;
+      }
+      const auto nb = CGAL::cross_product(before[1] - before[0], before[2] - before[0]);
+      const auto na = CGAL::cross_product(after[1] - after[0], after[2] - after[0]);
+      if (nb * na <= 0.0) return true;
+    }
+  return false;
+}
+
 // Collapses edges shorter than `shortest` to their midpoints, shortest first, where the collapse
-// keeps the surface a manifold (the link condition); repeated until none is left that can go.
+// keeps the surface a manifold (the link condition) and folds no face over; repeated until none is left that can go.
 void collapse_short_edges(Mesh& m, double shortest) {
   const double limit = shortest * shortest;
   auto length2 = [&](Mesh::Edge_index e) {
@@ -91,6 +112,7 @@ void collapse_short_edges(Mesh& m, double shortest) {
       if (!CGAL::Euler::does_satisfy_link_condition(e, m)) continue;
       const auto h = m.halfedge(e);
       const Kernel::Point_3 mid = CGAL::midpoint(m.point(m.source(h)), m.point(m.target(h)));
+      if (folds(m, h, mid)) continue;
       const auto v = CGAL::Euler::collapse_edge(e, m);
       m.point(v) = mid;
       changed = true;
