@@ -202,8 +202,46 @@ TriMesh float_safe_solid(const TriMesh& solid, double min_edge_mm) {
     for (Eigen::Index i = 0; i < out.V.size(); ++i)
       out.V.data()[i] = static_cast<double>(static_cast<float>(out.V.data()[i]));
     out = weld_equal_vertices(out);
-    const SolidCheck c = check_solid(out);
+    SolidCheck c = check_solid(out);
     if (c.valid()) return out;
+    // Rounding turned nearly flat faces over: collapse the shortest edge of each face that now
+    // crosses another (or has no area), to a point of single precision, until none does.
+    if (c.closed && c.manifold) {
+      Mesh r = to_cgal<Mesh>(out);
+      for (int round = 0; round < 20 && !c.valid(); ++round) {
+        std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+        PMP::self_intersections(r, std::back_inserter(pairs));
+        std::vector<Mesh::Face_index> bad;
+        for (const auto& [f, g] : pairs) bad.push_back(f), bad.push_back(g);
+        for (auto f : r.faces())
+          if (PMP::is_degenerate_triangle_face(f, r)) bad.push_back(f);
+        bool changed = false;
+        for (auto f : bad) {
+          if (r.is_removed(f)) continue;
+          Mesh::Halfedge_index best;
+          double best_l2 = INFINITY;
+          for (auto h : CGAL::halfedges_around_face(r.halfedge(f), r)) {
+            const double l2 = CGAL::squared_distance(r.point(r.source(h)), r.point(r.target(h)));
+            if (l2 < best_l2) best_l2 = l2, best = h;
+          }
+          const auto e = r.edge(best);
+          if (!CGAL::Euler::does_satisfy_link_condition(e, r)) continue;
+          const auto mid = CGAL::midpoint(r.point(r.source(best)), r.point(r.target(best)));
+          const Kernel::Point_3 to(static_cast<float>(mid.x()), static_cast<float>(mid.y()),
+                                   static_cast<float>(mid.z()));
+          if (folds(r, best, to)) continue;
+          r.point(CGAL::Euler::collapse_edge(e, r)) = to;
+          changed = true;
+        }
+        r.collect_garbage();
+        if (!changed) break;
+        out = weld_equal_vertices(from_cgal(r));
+        c = check_solid(out);
+        if (c.valid()) return out;
+        if (!(c.closed && c.manifold)) break;
+        r = to_cgal<Mesh>(out);
+      }
+    }
     last = c.problem();
   }
   throw SolverError("solid: rounded to single precision it stays " + last);
