@@ -4,7 +4,8 @@
 //
 // Files: wire.obj / wire.ma / wire.usda / wire.svg (the curve, mm), tube.stl / .obj / .ply,
 // report.json (schema wiresculpt.fabrication/1) and report.md, bends.csv and steps.md (the bend
-// list), template.pdf and template_{front,side,top}.svg (1:1), and unless `jig` is off jig.stl
+// list), template.pdf and template_{front,side,top}.svg (1:1), and unless `jig` is off jig.stl (or,
+// larger than the bed, its keyed parts jig_part_A.stl ...) and jig.obj
 // (fabricate/jig.h) with its picture jig.svg. Every file is made in memory first
 // and written atomically, so a cancel or an error leaves no partial file.
 #pragma once

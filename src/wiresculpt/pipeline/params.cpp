@@ -461,7 +461,8 @@ std::vector<Entry<FabricationParams>> make_fabrication_table() {
       0.0, 100000.0, [](auto& p) -> auto& { return p.relax_max_move_mm; }));
   t.push_back(boolean<P>(
       "jig", "--jig", "fabrication", none,
-      "Write jig.stl, a printable holder for the wire (base plate, posts, snap-in clips)",
+      "Write jig.stl, a printable holder for the wire (base plate, posts, snap-in clips; in "
+      "keyed parts jig_part_A.stl ... when larger than the bed)",
       [](auto& p) -> auto& { return p.jig; }));
   t.push_back(number<P>(
       "jig-clearance-mm", "--jig-clearance-mm", "fabrication", none,
