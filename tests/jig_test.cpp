@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.h"
@@ -161,7 +162,68 @@ TEST(Jig, TorusKnotStandingOnItsSideAndFlat) {
       EXPECT_GT(hi->post_radius_base_mm, lo->post_radius_base_mm);
     }
     EXPECT_GT(jig.volume_mm3, 0.0);
+    // Written as STL (single precision) and read back, it is still a valid solid.
+    const std::filesystem::path stl = test::temp_dir("jig_knot") / "jig.stl";
+    write_stl(stl, jig.solid);
+    const SolidCheck back = check_solid(weld(read_mesh(stl).mesh));
+    EXPECT_TRUE(back.valid()) << back.problem();
+    EXPECT_EQ(back.components, 1);
+    EXPECT_NEAR(back.volume, jig.volume_mm3, 1e-6 * jig.volume_mm3);
+    std::filesystem::remove_all(stl.parent_path());
   }
+}
+
+// A plate larger than the bed is cut into labelled parts: each fits the bed and is one closed,
+// manifold solid (also read back from STL), the parts do not overlap, lie within the whole, and
+// together are the whole less the cuts' and keys' clearance and the engraved labels.
+TEST(Jig, SplitsAPlateLargerThanTheBed) {
+  const ClosedBSpline knot = torus_knot(1.0);
+  JigOptions o;
+  const Jig whole = make_jig(knot, Vec3::UnitZ(), o);
+  ASSERT_TRUE(whole.fits_bed);
+  ASSERT_TRUE(whole.pieces.empty());
+  o.bed_mm = 70.0;
+  ASSERT_GT(std::max(whole.footprint_mm[0], whole.footprint_mm[1]), o.bed_mm);
+  const Jig jig = make_jig(knot, Vec3::UnitZ(), o);
+  EXPECT_FALSE(jig.fits_bed);
+  ASSERT_GE(jig.parts, 2);
+  ASSERT_EQ(static_cast<int>(jig.pieces.size()), jig.parts);
+  EXPECT_EQ(jig.supports.size(), whole.supports.size());
+  std::set<std::string> labels;
+  std::vector<int> held(jig.supports.size(), 0);
+  double sum = 0.0, engraved = 0.0;
+  std::vector<TriMesh> solids;
+  for (const JigPart& p : jig.pieces) {
+    SCOPED_TRACE("part " + p.label);
+    labels.insert(p.label);
+    const BoundingBox b = bounding_box(p.solid.V);
+    EXPECT_LE(b.extent().x(), o.bed_mm);
+    EXPECT_LE(b.extent().y(), o.bed_mm);
+    const SolidCheck c = check_solid(p.solid);
+    EXPECT_TRUE(c.valid()) << c.problem();
+    EXPECT_EQ(c.components, 1);
+    const std::filesystem::path stl = test::temp_dir("jig_part") / "part.stl";
+    write_stl(stl, p.solid);
+    const SolidCheck back = check_solid(weld(read_mesh(stl).mesh));
+    EXPECT_TRUE(back.valid()) << back.problem();
+    std::filesystem::remove_all(stl.parent_path());
+    EXPECT_GT(p.label_mm3, 0.0);
+    for (int s : p.supports) ++held[s];
+    sum += c.volume;
+    engraved += p.label_mm3;
+    solids.push_back(p.solid);
+  }
+  EXPECT_EQ(labels.size(), jig.pieces.size());
+  for (int n : held) EXPECT_EQ(n, 1);  // every post on exactly one part
+  // Apart from each other, spanning the whole's box, and the whole less the
+  // clearance and the labels.
+  const TriMesh together = concatenate_meshes(solids);
+  EXPECT_FALSE(check_solid(together).self_intersecting);
+  const BoundingBox all = bounding_box(together.V);
+  EXPECT_TRUE(all.min.isApprox(whole.box.min, 1e-6) && all.max.isApprox(whole.box.max, 1e-6))
+      << all.min.transpose() << " / " << all.max.transpose();
+  EXPECT_GT(jig.key_clearance_mm3, 0.0);
+  EXPECT_NEAR(sum, whole.volume_mm3 - jig.key_clearance_mm3 - engraved, 1e-4 * whole.volume_mm3);
 }
 
 TEST(Jig, PackHasAJigThatHoldsItsWire) {
@@ -192,10 +254,16 @@ TEST(Jig, PackHasAJigThatHoldsItsWire) {
   const std::string md = slurp(d / "pack" / "report.md");
   EXPECT_NE(md.find("| J1 |"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(d / "pack" / "jig.svg"));
-  // jig.obj has the solid's vertices exactly; jig.stl the same triangles in single precision.
+  // jig.obj and jig.stl hold the same triangles, with vertices already at single precision.
   const TriMesh solid = read_mesh(d / "pack" / "jig.obj").mesh;
   const TriMesh stl = weld(read_mesh(d / "pack" / "jig.stl").mesh);
   EXPECT_EQ(stl.num_faces(), solid.num_faces());
+  {
+    // Read back at single precision, jig.stl itself is a closed manifold solid.
+    const SolidCheck back = check_solid(stl);
+    EXPECT_TRUE(back.valid()) << back.problem();
+    EXPECT_EQ(back.components, 1);
+  }
   EXPECT_NEAR(test::signed_volume(stl), j["volume_mm3"].get<double>(),
               1e-4 * j["volume_mm3"].get<double>());
   const ClosedBSpline wire = read_curve_file(d / "pack" / "wire.obj").spline;
@@ -204,6 +272,30 @@ TEST(Jig, PackHasAJigThatHoldsItsWire) {
   const SolidCheck c = check_solid(solid);
   EXPECT_TRUE(c.valid()) << c.problem();
   EXPECT_EQ(c.components, 1);
+  // On a bed smaller than the plate the jig comes as parts, each in its file, listed in the report.
+  r = run_cli("fabricate " + quoted(d / "gen") + " -o " + quoted(d / "split") +
+              " --size-mm 150 --jig-span-mm 30 --jig-bed-mm 100 --progress none");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  {
+    const nlohmann::json js = nlohmann::json::parse(slurp(d / "split" / "report.json"))["jig"];
+    EXPECT_FALSE(js["fits_bed"].get<bool>());
+    EXPECT_GE(js["parts"].get<int>(), 2);
+    EXPECT_EQ(js["part_list"].size(), js["parts"].get<size_t>());
+    EXPECT_FALSE(std::filesystem::exists(d / "split" / "jig.stl"));
+    const std::string split_md = slurp(d / "split" / "report.md");
+    for (const auto& p : js["part_list"]) {
+      const std::string file = p["file"].get<std::string>();
+      EXPECT_NE(split_md.find(file), std::string::npos) << file;
+      const SolidCheck back = check_solid(weld(read_mesh(d / "split" / file).mesh));
+      EXPECT_TRUE(back.valid()) << file << ": " << back.problem();
+      const BoundingBox b = bounding_box(read_mesh(d / "split" / file).mesh.V);
+      const Vec3 up(js["up"][0].get<double>(), js["up"][1].get<double>(), js["up"][2].get<double>());
+      const Vec3 e = b.extent();
+      // The two sides across the up axis fit the bed.
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(up[k]) < 0.5) EXPECT_LE(e[k], 100.0) << file;
+    }
+  }
   // No jig with --no-jig.
   r = run_cli("fabricate " + quoted(d / "gen") + " -o " + quoted(d / "nojig") +
               " --no-jig --progress none");
