@@ -40,7 +40,9 @@ TEST(RpcMessage, ParseErrorOfBinaryTextIsAValidLine) {
   ASSERT_FALSE(parse_rpc_request(line, r, error));
   EXPECT_EQ(error["error"]["code"], kRpcParseError);
   const std::string text = rpc_line(error);
-  EXPECT_NO_THROW((void)nlohmann::json::parse(text));
+  nlohmann::json back;
+  EXPECT_NO_THROW(back = nlohmann::json::parse(text));
+  EXPECT_EQ(back["error"]["code"], kRpcParseError);
 }
 
 // A number too large for a double is a parse error too (nlohmann throws out_of_range for it).

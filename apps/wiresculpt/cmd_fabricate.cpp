@@ -51,9 +51,13 @@ void print_summary(const nlohmann::json& r, const std::filesystem::path& pack) {
       pack.string().c_str(), (pack / "report.md").string().c_str());
   if (r.contains("jig") && r["jig"].value("made", false)) {
     const nlohmann::json& j = r["jig"];
+    // "file" is null when the jig is split into parts that fit the bed.
+    const std::string file = j.contains("file") && j["file"].is_string()
+                                 ? j["file"].get<std::string>()
+                                 : std::string("jig_part_*.stl");
     std::printf("jig: %s, %zu clips, %d part(s), longest unsupported stretch %.0f mm\n",
-                j.value("file", std::string("jig.stl")).c_str(), j["supports"].size(),
-                j.value("parts", 1), j.value("largest_unsupported_span_mm", 0.0));
+                file.c_str(), j["supports"].size(), j.value("parts", 1),
+                j.value("largest_unsupported_span_mm", 0.0));
   }
 }
 

@@ -555,8 +555,8 @@ bool split_plate(Jig& jig, const std::vector<Held>& held, const Rect& plate, dou
           };
           k.tab =
               span(at - 0.5 * g - 1.0, at + kTabLength, u - 0.5 * kTabWidth, u + 0.5 * kTabWidth);
-          k.slot = span(at, at + kTabLength + cl, u - 0.5 * kTabWidth - cl,
-                        u + 0.5 * kTabWidth + cl);
+          k.slot =
+              span(at, at + kTabLength + cl, u - 0.5 * kTabWidth - cl, u + 0.5 * kTabWidth + cl);
           bool clear = true;
           for (const Held& h : held) clear = clear && !h.foot.meets(k.slot, 1.0);
           for (const Rect& r : taken) clear = clear && !r.meets(k.slot, 1.0);
@@ -640,55 +640,50 @@ bool split_plate(Jig& jig, const std::vector<Held>& held, const Rect& plate, dou
 
 }  // namespace
 
-Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
-             const Progress& progress) {
-  o.validate();
-  wire.validate();
-  progress.report("jig", 0.0);
-  const Vec3 up = up_in.normalized();
-  const ClipShape clip(o);
-  const WireSamples w = sample_wire(wire);
-  const int n = static_cast<int>(w.p.size());
-  double low = INFINITY;
-  for (const Vec3& p : w.p) low = std::min(low, p.dot(up));
-  const double plate_top = low - clip.r_wire - o.post_clearance_mm;
+namespace {
 
-  Jig jig;
-  jig.up = up;
-  jig.span_limit_mm = o.span();
-  jig.groove_diameter_mm = 2.0 * clip.r_groove;
-  std::vector<Candidate> cand(static_cast<size_t>(n));
+// Step 1: the supports. Every place 1 mm apart along the wire that can take a clip, then the walk
+// that keeps the unsupported stretches shortest; the notes say what could not be met. Returns the
+// chosen places in arc order (empty when none can take a clip).
+std::vector<int> choose_supports(const WireSamples& w, const Vec3& up, double plate_top,
+                                 const ClipShape& clip, const JigOptions& o,
+                                 std::vector<Candidate>& cand, Jig& jig) {
+  const int n = static_cast<int>(w.p.size());
+  cand.assign(static_cast<size_t>(n), Candidate{});
   std::vector<int> ok;
   Rejections why;
   for (int i = 0; i < n; ++i) {
     cand[i] = evaluate_candidate(w, i, up, plate_top, clip, o, why);
     if (cand[i].ok) ok.push_back(i);
   }
-  progress.check_cancel();
   if (ok.empty()) {
     jig.notes.push_back("no place on the wire can take a clip: of " + std::to_string(n) +
                         " places 1 mm apart, " + std::to_string(why.steep) + " are steep, " +
                         std::to_string(why.bent) + " tightly bent and " +
                         std::to_string(why.crowded) + " crowded by other parts of the wire");
-    jig.parts = 0;
-    return jig;
+    return {};
   }
-
   std::vector<int> best = best_walk(ok, w, jig.span_limit_mm);
   std::sort(best.begin(), best.end());
   jig.largest_span_mm = largest_gap(best, w);
   if (jig.largest_span_mm > jig.span_limit_mm + 1e-9)
-    jig.notes.push_back("the wire could not be supported every " +
-                        format_fixed(jig.span_limit_mm, 0) +
-                        " mm: the longest unsupported "
-                        "stretch is " +
-                        format_fixed(jig.largest_span_mm, 0) +
-                        " mm (there the wire is steep, tightly bent or crowded)");
+    jig.notes.push_back(
+        "the wire could not be supported every " + format_fixed(jig.span_limit_mm, 0) +
+        " mm: the longest unsupported stretch is " + format_fixed(jig.largest_span_mm, 0) +
+        " mm (there the wire is steep, tightly bent or crowded)");
+  return best;
+}
 
-  // The solid: each support's post and clip body, less its groove; then all with the plate.
-  std::vector<TriMesh> parts;
+// Step 2: each support's post and clip body, less its groove (held[k] for support k), and the
+// plate under them all (a box a little larger than the posts' feet), first in the returned list.
+std::vector<TriMesh> held_parts(const ClosedBSpline& wire, const std::vector<Candidate>& cand,
+                                const std::vector<int>& best, double plate_top,
+                                const ClipShape& clip, const JigOptions& o, Jig& jig, Rect& plate,
+                                const Progress& progress) {
+  const Vec3& up = jig.up;
   Vec3 e1, e2;
   perpendiculars(up, e1, e2);
+  std::vector<TriMesh> parts;
   double lo1 = INFINITY, hi1 = -INFINITY, lo2 = INFINITY, hi2 = -INFINITY;
   for (size_t k = 0; k < best.size(); ++k) {
     const Candidate& c = cand[best[k]];
@@ -699,13 +694,10 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
     const TriMesh post = frustum(s.base_mm - 1.0 * up, s.base_mm + s.post_height_mm * up,
                                  s.post_radius_base_mm, s.post_radius_top_mm, o.segments);
     const TriMesh holder[] = {post, body};
-    const TriMesh held = solid_union(holder);
-    parts.push_back(solid_difference(held, cutter));
-    {
-      const double r = s.post_radius_base_mm + 3.0;
-      lo1 = std::min(lo1, s.base_mm.dot(e1) - r), hi1 = std::max(hi1, s.base_mm.dot(e1) + r);
-      lo2 = std::min(lo2, s.base_mm.dot(e2) - r), hi2 = std::max(hi2, s.base_mm.dot(e2) + r);
-    }
+    parts.push_back(solid_difference(solid_union(holder), cutter));
+    const double r = s.post_radius_base_mm + 3.0;
+    lo1 = std::min(lo1, s.base_mm.dot(e1) - r), hi1 = std::max(hi1, s.base_mm.dot(e1) + r);
+    lo2 = std::min(lo2, s.base_mm.dot(e2) - r), hi2 = std::max(hi2, s.base_mm.dot(e2) + r);
     progress.report("jig", 0.8 * (k + 1) / best.size());
   }
   const Vec3 axes[3] = {e1, e2, up};
@@ -714,35 +706,73 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
   parts.insert(
       parts.begin(),
       box(centre, axes, Vec3(0.5 * (hi1 - lo1), 0.5 * (hi2 - lo2), 0.5 * o.plate_thickness_mm)));
+  plate.add(lo1, lo2), plate.add(hi1, hi2);
   jig.footprint_mm[0] = hi1 - lo1;
   jig.footprint_mm[1] = hi2 - lo2;
+  return parts;
+}
+
+// Step 3, for a plate larger than the bed: the parts standing on each tile (what reaches past
+// the tile and what stands on the plate), then the cuts; a note says how it went.
+void split_for_bed(Jig& jig, const std::vector<TriMesh>& parts, const Rect& plate, double plate_top,
+                   const JigOptions& o, const Progress& progress) {
+  const Vec3& up = jig.up;
+  Vec3 e1, e2;
+  perpendiculars(up, e1, e2);
+  std::vector<Held> held(jig.supports.size());
+  for (size_t k = 0; k < held.size(); ++k) {
+    Held& h = held[k];
+    h.solid = parts[k + 1];
+    for (int v = 0; v < h.solid.num_vertices(); ++v) {
+      const Vec3 p = h.solid.vertex(v);
+      h.reach.add(p.dot(e1), p.dot(e2));
+      if (p.dot(up) < plate_top + 0.5) h.foot.add(p.dot(e1), p.dot(e2));
+    }
+    h.base[0] = jig.supports[k].base_mm.dot(e1), h.base[1] = jig.supports[k].base_mm.dot(e2);
+  }
+  const std::string plate_is = "the plate (" + format_fixed(jig.footprint_mm[0], 0) + " x " +
+                               format_fixed(jig.footprint_mm[1], 0) + " mm) is larger than the " +
+                               format_fixed(o.bed_mm, 0) + " mm bed";
+  if (split_plate(jig, held, plate, plate_top, o, e1, e2, up, progress))
+    jig.notes.push_back(plate_is + ": it is split into " + std::to_string(jig.parts) +
+                        " parts that key together");
+  else
+    jig.notes.push_back(plate_is +
+                        " and cannot be cut between its posts into parts that fit: "
+                        "cut it in the slicer, or print the sculpture smaller");
+}
+
+}  // namespace
+
+Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
+             const Progress& progress) {
+  o.validate();
+  wire.validate();
+  progress.report("jig", 0.0);
+  const ClipShape clip(o);
+  const WireSamples w = sample_wire(wire);
+  Jig jig;
+  jig.up = up_in.normalized();
+  jig.span_limit_mm = o.span();
+  jig.groove_diameter_mm = 2.0 * clip.r_groove;
+  double low = INFINITY;
+  for (const Vec3& p : w.p) low = std::min(low, p.dot(jig.up));
+  const double plate_top = low - clip.r_wire - o.post_clearance_mm;
+
+  std::vector<Candidate> cand;
+  const std::vector<int> best = choose_supports(w, jig.up, plate_top, clip, o, cand, jig);
+  progress.check_cancel();
+  if (best.empty()) {
+    jig.parts = 0;
+    return jig;
+  }
+  Rect plate;
+  const std::vector<TriMesh> parts =
+      held_parts(wire, cand, best, plate_top, clip, o, jig, plate, progress);
   jig.fits_bed = std::max(jig.footprint_mm[0], jig.footprint_mm[1]) <= o.bed_mm;
   jig.solid = float_safe_solid(solid_union(parts));
   progress.report("jig", 0.95);
-  if (!jig.fits_bed) {
-    std::vector<Held> held(jig.supports.size());
-    for (size_t k = 0; k < held.size(); ++k) {
-      Held& h = held[k];
-      h.solid = parts[k + 1];
-      for (int v = 0; v < h.solid.num_vertices(); ++v) {
-        const Vec3 p = h.solid.vertex(v);
-        h.reach.add(p.dot(e1), p.dot(e2));
-        if (p.dot(up) < plate_top + 0.5) h.foot.add(p.dot(e1), p.dot(e2));
-      }
-      h.base[0] = jig.supports[k].base_mm.dot(e1), h.base[1] = jig.supports[k].base_mm.dot(e2);
-    }
-    Rect plate;
-    plate.add(lo1, lo2), plate.add(hi1, hi2);
-    const std::string plate_is = "the plate (" + format_fixed(jig.footprint_mm[0], 0) + " x " +
-                                 format_fixed(jig.footprint_mm[1], 0) + " mm) is larger than the " +
-                                 format_fixed(o.bed_mm, 0) + " mm bed";
-    if (split_plate(jig, held, plate, plate_top, o, e1, e2, up, progress))
-      jig.notes.push_back(plate_is + ": it is split into " + std::to_string(jig.parts) +
-                          " parts that key together");
-    else
-      jig.notes.push_back(plate_is + " and cannot be cut between its posts into parts that fit: "
-                          "cut it in the slicer, or print the sculpture smaller");
-  }
+  if (!jig.fits_bed) split_for_bed(jig, parts, plate, plate_top, o, progress);
   const SolidCheck check = check_solid(jig.solid);
   if (!check.valid()) throw SolverError("jig: the solid came out " + check.problem());
   jig.volume_mm3 = check.volume;
