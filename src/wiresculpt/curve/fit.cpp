@@ -9,6 +9,7 @@
 #include <string>
 
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/core/vectors.h"
 
 namespace ws {
 
@@ -277,13 +278,6 @@ double corrected_parameter(const ClosedBSpline& s, const Vec3& x, double t) {
     return c;
   }
   return local_closest(s, x, t, 1.0);
-}
-
-double point_segment_distance(const Vec3& q, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0.0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + u * ab - q).norm();
 }
 
 struct Deviation {

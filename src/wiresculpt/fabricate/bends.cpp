@@ -6,6 +6,7 @@
 #include <string>
 
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/core/vectors.h"
 
 namespace ws {
 
@@ -27,22 +28,8 @@ constexpr int kDeviationSamples = 16;  // per piece, plus kSamplesPerSpan per sp
 constexpr int kSamplesPerSpan = 8;
 constexpr int kSegmentSamples = 16;  // points per segment for its distance to the curve
 
-double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + u * ab)).norm();
-}
-
 double angle_between(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
-// A unit vector perpendicular to d.
-Vec3 any_perpendicular(const Vec3& d) {
-  int k = 0;
-  d.cwiseAbs().minCoeff(&k);
-  return d.cross(Vec3::Unit(k)).normalized();
 }
 
 // v (⊥ d) turned about the unit axis d by phi radians, right-hand rule.

@@ -8,6 +8,7 @@
 
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/core/format.h"
+#include "wiresculpt/core/vectors.h"
 #include "wiresculpt/fabricate/solids.h"
 
 namespace ws {
@@ -82,14 +83,6 @@ double cyclic_gap(double a, double b, double length) {
   return std::min(d, length - d);
 }
 
-double point_segment(const Vec3& p, const Vec3& a, const Vec3& b, double* u_out = nullptr) {
-  const Vec3 ab = b - a;
-  const double l2 = ab.squaredNorm();
-  const double u = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  if (u_out) *u_out = u;
-  return (p - a - u * ab).norm();
-}
-
 // The open direction of a clip at a wire tangent: up, made perpendicular to the tangent.
 Vec3 open_direction(const Vec3& tangent, const Vec3& up) {
   return (up - up.dot(tangent) * tangent).normalized();
@@ -137,11 +130,11 @@ Candidate evaluate_candidate(const WireSamples& w, int i, const Vec3& up, double
     const double gap = cyclic_gap(w.s[j], w.s[i], w.length);
     if (gap <= grip) continue;
     double u = 0.0;
-    const double to_axis = point_segment(w.p[j], post_top, post_base, &u);
+    const double to_axis = point_segment_distance(w.p[j], post_top, post_base, &u);
     clearance = std::min(clearance, to_axis - (r_top + u * (r_base - r_top)) - clip.r_wire);
     if (gap > grip + kCutterOver + body_radius + clip.r_wire + o.post_clearance_mm + 1.0)
-      clearance =
-          std::min(clearance, point_segment(w.p[j], grip_a, grip_b) - body_radius - clip.r_wire);
+      clearance = std::min(
+          clearance, point_segment_distance(w.p[j], grip_a, grip_b) - body_radius - clip.r_wire);
   }
   if (clearance < o.post_clearance_mm) return ++why.crowded, c;
   c.ok = true;
@@ -261,9 +254,7 @@ TriMesh sweep(const std::vector<Vec3>& path, const std::vector<Vec3>& side,
 
 // Two unit vectors making a right-handed frame with `axis`.
 void perpendiculars(const Vec3& axis, Vec3& e1, Vec3& e2) {
-  int k = 0;
-  axis.cwiseAbs().minCoeff(&k);
-  e1 = axis.cross(Vec3::Unit(k)).normalized();
+  e1 = any_perpendicular(axis);
   e2 = axis.cross(e1).normalized();
 }
 
