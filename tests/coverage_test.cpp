@@ -76,6 +76,11 @@ TEST(Coverage, PerViewCountsTheViewsLinesAndTheViewIndependentOnes) {
   // Where it crosses x = 10: the two unit segments whose midpoints are 0.5 from it.
   EXPECT_NEAR(per_view[1], 2.0 / 30.0, 1e-12);
   EXPECT_NEAR(feature_coverage(mesh, lines, wire, 0.5), 22.0 / 50.0, 1e-12);
+  // Both in one pass: the same figures.
+  const FeatureCoverage both = feature_coverage_by_view(mesh, lines, 2, wire, 0.5);
+  EXPECT_EQ(both.all, feature_coverage(mesh, lines, wire, 0.5));
+  EXPECT_EQ(both.per_view, per_view);
+  EXPECT_THROW(feature_coverage_by_view(mesh, lines, 1, wire, 0.5), OptionError);  // view 1
   // A wire along all three covers every view fully.
   Eigen::MatrixX3d all(3 * wire.rows(), 3);
   all << wire, samples(Vec3(10, 0, 0), Vec3(10, 20, 0)), samples(Vec3(0, 15, 0), Vec3(10, 15, 0));

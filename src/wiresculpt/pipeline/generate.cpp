@@ -141,9 +141,10 @@ CandidateMetrics measure_wire(const WirePath& path, const WireFit& f, const Feat
   const double radius = 2.0 * lbar;
   const double step =
       m.wire_length / static_cast<double>(std::max<Eigen::Index>(1, f.samples.rows()));
-  m.feature_coverage = feature_coverage(mesh, fs.lines, f.samples, radius);
-  m.view_coverage = feature_coverage_per_view(mesh, fs.lines, static_cast<int>(fs.views.size()),
-                                              f.samples, radius);
+  const FeatureCoverage coverage = feature_coverage_by_view(
+      mesh, fs.lines, static_cast<int>(fs.views.size()), f.samples, radius);
+  m.feature_coverage = coverage.all;
+  m.view_coverage = coverage.per_view;
   m.redundancy = wire_redundancy(f.samples, step, radius, 10.0 * lbar);
   m.spline_max_deviation = std::max(f.fit.max_deviation, f.fit.max_curve_to_path) / lbar;
   m.spline_within_tolerance = f.fit.within_tolerance;

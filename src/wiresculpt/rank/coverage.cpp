@@ -42,44 +42,66 @@ PointGrid::PointGrid(const Eigen::MatrixX3d& points, double cell) : points_(poin
   for (int i = 0; i < points.rows(); ++i) buckets_[key(cell_of(points.row(i)))].push_back(i);
 }
 
-double feature_coverage(const TriMesh& mesh, const FeatureLines& lines,
-                        const Eigen::MatrixX3d& wire_samples, double radius) {
-  check_radius("feature_coverage", radius);
+namespace {
+
+void check_views(const char* function, const FeatureLines& lines, int num_views) {
+  if (num_views < 0)
+    throw OptionError(std::string(function) + ": num_views must be >= 0, got " +
+                      std::to_string(num_views));
+  for (const FeatureLine& line : lines.lines)
+    if (line.view < -1 || line.view >= num_views)
+      throw OptionError(std::string(function) + ": a line belongs to view " +
+                        std::to_string(line.view) + " but there are " + std::to_string(num_views) +
+                        " views");
+}
+
+// One pass over the lines: the share of all of them, and of each of views 0 .. num_views - 1
+// (its own lines and the view-independent ones) within `radius` of the wire.
+FeatureCoverage coverage_pass(const TriMesh& mesh, const FeatureLines& lines, int num_views,
+                              const Eigen::MatrixX3d& wire_samples, double radius) {
   const PointGrid grid(wire_samples, radius);
   double total = 0.0, covered = 0.0;
+  std::vector<double> view_total(num_views, 0.0), view_covered(num_views, 0.0);
   for (const FeatureLine& line : lines.lines) {
     const LineCoverage c = line_coverage(mesh, line, grid, radius);
     total += c.total;
     covered += c.covered;
+    for (int v = 0; v < num_views; ++v)
+      if (line.view == v || line.view == -1) {
+        view_total[v] += c.total;
+        view_covered[v] += c.covered;
+      }
   }
-  return total > 0.0 ? covered / total : 0.0;
+  FeatureCoverage out;
+  out.all = total > 0.0 ? covered / total : 0.0;
+  out.per_view.assign(num_views, 0.0);
+  for (int v = 0; v < num_views; ++v)
+    out.per_view[v] = view_total[v] > 0.0 ? view_covered[v] / view_total[v] : 0.0;
+  return out;
+}
+
+}  // namespace
+
+double feature_coverage(const TriMesh& mesh, const FeatureLines& lines,
+                        const Eigen::MatrixX3d& wire_samples, double radius) {
+  check_radius("feature_coverage", radius);
+  return coverage_pass(mesh, lines, 0, wire_samples, radius).all;
 }
 
 std::vector<double> feature_coverage_per_view(const TriMesh& mesh, const FeatureLines& lines,
                                               int num_views, const Eigen::MatrixX3d& wire_samples,
                                               double radius) {
   check_radius("feature_coverage_per_view", radius);
-  if (num_views < 0)
-    throw OptionError("feature_coverage_per_view: num_views must be >= 0, got " +
-                      std::to_string(num_views));
-  for (const FeatureLine& line : lines.lines)
-    if (line.view < -1 || line.view >= num_views)
-      throw OptionError("feature_coverage_per_view: a line belongs to view " +
-                        std::to_string(line.view) + " but there are " + std::to_string(num_views) +
-                        " views");
-  const PointGrid grid(wire_samples, radius);
-  std::vector<double> total(num_views, 0.0), covered(num_views, 0.0);
-  for (const FeatureLine& line : lines.lines) {
-    const LineCoverage c = line_coverage(mesh, line, grid, radius);
-    for (int v = 0; v < num_views; ++v)
-      if (line.view == v || line.view == -1) {
-        total[v] += c.total;
-        covered[v] += c.covered;
-      }
-  }
-  std::vector<double> share(num_views, 0.0);
-  for (int v = 0; v < num_views; ++v) share[v] = total[v] > 0.0 ? covered[v] / total[v] : 0.0;
-  return share;
+  check_views("feature_coverage_per_view", lines, num_views);
+  return coverage_pass(mesh, lines, num_views, wire_samples, radius).per_view;
+}
+
+FeatureCoverage feature_coverage_by_view(const TriMesh& mesh, const FeatureLines& lines,
+                                         int num_views, const Eigen::MatrixX3d& wire_samples,
+                                         double radius) {
+  check_radius("feature_coverage_by_view", radius);
+  check_views("feature_coverage_by_view", lines, num_views);
+  return coverage_pass(mesh, lines, num_views, wire_samples, radius);
 }
 
 double wire_redundancy(const Eigen::MatrixX3d& samples, double step, double radius,

@@ -72,6 +72,17 @@ std::vector<double> feature_coverage_per_view(const TriMesh& mesh, const Feature
                                               int num_views, const Eigen::MatrixX3d& wire_samples,
                                               double radius);
 
+// Both at once, in one pass over the lines and one grid of the wire: `all` as feature_coverage,
+// `per_view` as feature_coverage_per_view, with the same checks (what a candidate's metrics
+// report).
+struct FeatureCoverage {
+  double all = 0.0;
+  std::vector<double> per_view;
+};
+FeatureCoverage feature_coverage_by_view(const TriMesh& mesh, const FeatureLines& lines,
+                                         int num_views, const Eigen::MatrixX3d& wire_samples,
+                                         double radius);
+
 // Share of the closed polyline's length (samples at equal arc-length steps `step`) within
 // `radius` of a sample at least `min_separation` away along the loop: the wire running beside
 // itself. Throws OptionError for radius or step <= 0.
