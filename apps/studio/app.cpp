@@ -316,31 +316,37 @@ struct Window : ViewportHooks {
     return q.has_value();
   }
 
-  void click(const Published& p, double mx, double my) {
+  // A click of the chosen tool at window pixel (mx, my); true when it found something to act on
+  // and submitted the edit to the worker.
+  bool click(const Published& p, double mx, double my) {
     switch (tool) {
       case Tool::kOrbit:
       case Tool::kDrag:
-        return;
-      case Tool::kAddSite:
-        if (auto q = surface_at(p, mx, my))
-          submit("add site", [this, q = *q](const Progress&) { studio.add_site(q); });
-        return;
+        return false;
+      case Tool::kAddSite: {
+        const auto q = surface_at(p, mx, my);
+        if (!q) return false;
+        submit("add site", [this, q = *q](const Progress&) { studio.add_site(q); });
+        return true;
+      }
       case Tool::kRemoveSite: {
         const int s = site_near(p, mx, my);
-        if (s >= 0) submit("remove site", [this, s](const Progress&) { studio.remove_site(s); });
-        return;
+        if (s < 0) return false;
+        submit("remove site", [this, s](const Progress&) { studio.remove_site(s); });
+        return true;
       }
       case Tool::kLock:
       case Tool::kUnlock: {
         const int k = piece_near(p, mx, my);
-        if (k < 0) return;
+        if (k < 0) return false;
         const bool lock = tool == Tool::kLock;
         submit(lock ? "lock" : "unlock", [this, k, lock](const Progress&) {
           lock ? studio.lock({k}) : studio.unlock({k});
         });
-        return;
+        return true;
       }
     }
+    return false;
   }
 
   // --- Panels.
@@ -838,9 +844,10 @@ int run_app(const AppOptions& options) {
               if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
                 throw OptionError("click", "click needs window pixels [x, y]");
               w->frame(/*swap=*/false);
-              w->click(*w->studio.published(), v[0].get<double>(), v[1].get<double>());
+              const bool acted =
+                  w->click(*w->studio.published(), v[0].get<double>(), v[1].get<double>());
               glfwSwapBuffers(w->glfw);
-              if (!w->worker.busy() && w->tool != Tool::kOrbit)
+              if (!acted && w->tool != Tool::kOrbit)
                 throw OptionError("click", "nothing to " + std::string(tool_name(w->tool)) +
                                                " at that pixel");
               wait();
