@@ -9,7 +9,7 @@ PACKAGES=(
   libeigen3-dev                       # sparse linear algebra
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev   # repair, remeshing, AABB trees, exact geodesics
   libsuitesparse-dev                  # CHOLMOD
-  libtinyobjloader-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
+  libtinygltf-dev libstb-dev nlohmann-json3-dev
   libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev fonts-dejavu-core     # printable templates (their text is set in DejaVu Sans)

@@ -7,7 +7,7 @@ target_include_directories(wiresculpt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(wiresculpt PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(wiresculpt
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE CGAL::CGAL tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
           PkgConfig::CAIRO)
 if(WS_USE_CHOLMOD)
   target_link_libraries(wiresculpt PRIVATE ws_cholmod)

@@ -292,5 +292,28 @@ TEST(WorkingMesh, DenseInputIsThinnedFirstWithTheSameResult) {
   EXPECT_LT(non_delaunay_edge_share(thinned.mesh), 0.01);
 }
 
+// A dense cube (60k vertices for an expected ~1.6k) is thinned by clustering before remeshing:
+// its creases stay sharp (every face in a side of the cube), its vertices on its surface, and the
+// working mesh has the edge length asked for.
+TEST(WorkingMesh, DenseCubeIsClusteredAndKeepsItsCreases) {
+  TriMesh cube = test::rounded_box(100, 1.0, 1e-4);  // [-1, 1]^3, 100 x 100 quads a side
+  WorkingMeshOptions o;
+  o.resolution = 40.0;
+  std::vector<std::string> stages;
+  Progress progress;
+  progress.on_progress = [&](std::string_view stage, double) { stages.emplace_back(stage); };
+  const WorkingMesh w = make_working_mesh(cube, o, progress);
+  EXPECT_NE(std::find(stages.begin(), stages.end(), "simplify"), stages.end());
+  expect_closed_manifold_like(cube, w.mesh);
+  EXPECT_NEAR(w.mean_edge_length, w.target_edge_length, 0.2 * w.target_edge_length);
+  const Eigen::MatrixX3d n = face_normals(w.mesh);
+  int chamfers = 0;
+  for (int f = 0; f < w.mesh.num_faces(); ++f) chamfers += n.row(f).cwiseAbs().maxCoeff() < 0.999;
+  EXPECT_EQ(chamfers, 0);
+  for (int i = 0; i < w.mesh.num_vertices(); ++i)
+    ASSERT_NEAR(w.mesh.vertex(i).cwiseAbs().maxCoeff(), 1.0, 1e-3);
+  EXPECT_NEAR(surface_area(w.mesh), 24.0, 0.01 * 24.0);
+}
+
 }  // namespace
 }  // namespace ws

@@ -2,7 +2,7 @@
 // against its content; every malformed input is refused with an InputError naming the file, the
 // line or byte offset where known, and the problem.
 //
-// Formats read: OBJ (tinyobjloader; polygons fan-triangulated; materials and texture coordinates
+// Formats read: OBJ (one strict pass; polygons triangulated; materials and texture coordinates
 // ignored; faces may name only vertices defined above them), PLY (ASCII, binary little- and
 // big-endian; float or double coordinates; any integer list type; faces as polygon lists or as
 // triangle strips), STL (ASCII and binary, told apart by content), OFF (also COFF/NOFF/STOFF),

@@ -1,17 +1,12 @@
-// Wavefront OBJ: read with tinyobjloader, written as plain "v" and "f" lines.
-//
-// tinyobjloader is lenient (an unparsable coordinate becomes 0, an index out of range is only a
-// warning, polygon sizes are stored in a byte), so the text is first checked line by line here:
-// that check owns the error messages and their line numbers, and tinyobjloader only ever sees
-// text it parses correctly. The polygon sizes found by the check are used to triangulate, which
-// keeps polygons of more than 255 corners intact, and the coordinates are the check's correctly
-// rounded ones (tinyobjloader's own number parser is off by up to about 1e-8 relative, which
-// would break exact round trips).
-#include <tiny_obj_loader.h>
-
+// Wavefront OBJ: read in one pass over the text, line by line, written as plain "v" and "f"
+// lines. Only "v" and "f" lines matter; everything else (normals, texture coordinates, groups,
+// materials) is skipped. The reader is strict where lenient readers guess: an unparsable
+// coordinate, a corner index of 0 or beyond the vertices defined above it is an error with its
+// line number; coordinates are parsed correctly rounded (exact round trips); polygons of any size
+// are triangulated whole. (An earlier version handed the checked text to tinyobjloader for a
+// second parse; it produced nothing this pass has not, and took a third of the reading time.)
 #include <climits>
 #include <cmath>
-#include <sstream>
 
 #include "wiresculpt/mesh/io_formats.h"
 
@@ -53,6 +48,7 @@ struct ObjScan {
   std::uint64_t vertices = 0;
   std::vector<double> xyz;                   // 3 per 'v' line
   std::vector<std::uint32_t> polygon_sizes;  // of the faces with at least 3 corners, in order
+  std::vector<int> corners;                  // their vertices, 0-based, polygon after polygon
   std::uint64_t triangles = 0;
   std::uint64_t short_faces = 0;  // faces with fewer than 3 corners (tinyobjloader drops them)
 };
@@ -113,8 +109,12 @@ ObjScan scan_obj(const ReadContext& ctx) {
           ctx.fail_at_line(ln, "face index " + std::to_string(index) + " out of range (only " +
                                    std::to_string(scan.vertices) + " vertices before this line)");
         }
+        // 1-based, or negative: counted back from the last vertex defined so far.
+        scan.corners.push_back(static_cast<int>(index > 0 ? index - 1
+                                                          : std::int64_t(scan.vertices) + index));
       }
       if (corners < 3) {
+        scan.corners.resize(scan.corners.size() - corners);
         ++scan.short_faces;
         continue;
       }
@@ -140,52 +140,13 @@ void read_obj(const ReadContext& ctx, MeshBuilder& out) {
     ctx.warn(std::to_string(scan.short_faces) + " faces with fewer than 3 corners skipped");
   }
 
-  tinyobj::attrib_t attrib;
-  std::vector<tinyobj::shape_t> shapes;
-  std::vector<tinyobj::material_t> materials;
-  std::string warn;
-  std::string err;
-  std::istringstream stream{std::string(ctx.data)};
-  // No material reader: materials are ignored, so a missing .mtl cannot fail the read.
-  const bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &stream, nullptr,
-                                   /*triangulate=*/false);
-  if (!ok) ctx.fail("cannot parse OBJ: " + std::string(trim(err)));
-  if (attrib.vertices.size() != 3 * scan.vertices) {
-    ctx.fail("cannot parse OBJ: " + std::to_string(attrib.vertices.size() / 3) +
-             " vertices read, " + std::to_string(scan.vertices) + " 'v' lines");
-  }
-  std::size_t total_corners = 0;
-  std::size_t total_faces = 0;
-  for (const auto& shape : shapes) {
-    total_corners += shape.mesh.indices.size();
-    total_faces += shape.mesh.num_face_vertices.size();
-  }
-  std::size_t expected_corners = 0;
-  for (std::uint32_t n : scan.polygon_sizes) expected_corners += n;
-  if (total_faces != scan.polygon_sizes.size() || total_corners != expected_corners) {
-    ctx.fail("cannot parse OBJ: faces read do not match the 'f' lines");
-  }
-
   out.xyz = std::move(scan.xyz);
   out.tri.reserve(scan.triangles);
   out.polygons = scan.polygon_sizes.size();
-  const int nv = static_cast<int>(scan.vertices);
-  std::size_t face = 0;
-  std::vector<int> corners;
-  for (const auto& shape : shapes) {
-    std::size_t next = 0;
-    const auto& idx = shape.mesh.indices;
-    while (next < idx.size()) {
-      const std::uint32_t n = scan.polygon_sizes[face++];
-      corners.clear();
-      for (std::uint32_t k = 0; k < n; ++k) {
-        const int v = idx[next + k].vertex_index;
-        if (v < 0 || v >= nv) ctx.fail("face index out of range in face " + std::to_string(face));
-        corners.push_back(v);
-      }
-      next += n;
-      add_fan(corners.data(), corners.size(), out);
-    }
+  std::size_t next = 0;
+  for (const std::uint32_t n : scan.polygon_sizes) {
+    add_fan(scan.corners.data() + next, n, out);
+    next += n;
   }
 }
 

@@ -45,9 +45,13 @@ struct CellHash {
 };
 
 // Welds vertices closer than `tol`: each vertex, in input order, joins the first earlier
-// representative within `tol` (searched in the 27 grid cells of size tol around it) or becomes a
-// representative itself. Only the vertices flagged in `use` take part; others map to -1.
-// Returns, per input vertex, the index of its representative among the representatives.
+// representative within `tol` or becomes a representative itself. Representatives are kept in a
+// grid of cells kWeldCell times `tol` wide, so a vertex looks only in its own cell and, along
+// each axis, in the neighbour it is within `tol` of (on average under two cells, not 27). Only the
+// vertices flagged in `use` take part; others map to -1. Returns, per input vertex, the index of
+// its representative among the representatives.
+constexpr double kWeldCell = 8.0;
+
 std::vector<int> weld_vertices(const Eigen::MatrixX3d& V, const std::vector<char>& use, double tol,
                                const Vec3& origin, int* num_representatives) {
   const int n = static_cast<int>(V.rows());
@@ -57,27 +61,35 @@ std::vector<int> weld_vertices(const Eigen::MatrixX3d& V, const std::vector<char
   const double extent =
       (V.rows() > 0 ? (V.colwise().maxCoeff() - V.colwise().minCoeff()).maxCoeff() : 0.0) +
       (V.rows() > 0 ? (origin.transpose() - V.colwise().minCoeff()).cwiseAbs().maxCoeff() : 0.0);
-  if (tol > 0.0 && extent / tol < 1e15) {
-    std::unordered_map<std::array<std::int64_t, 3>, std::vector<int>, CellHash> grid;
-    grid.reserve(static_cast<std::size_t>(n));
+  const double cell_size = kWeldCell * tol;
+  if (tol > 0.0 && extent / cell_size < 1e15) {
+    // Per cell its first representative; per representative the next one in its cell.
+    std::unordered_map<std::array<std::int64_t, 3>, int, CellHash> first;
+    first.reserve(static_cast<std::size_t>(n));
+    std::vector<int> next;
     const double tol2 = tol * tol;
     for (int i = 0; i < n; ++i) {
       if (!use[i]) continue;
       const Vec3 p = V.row(i).transpose();
       std::array<std::int64_t, 3> cell;
+      std::array<int, 3> lo, hi;  // the neighbour cells to look in, per axis
       for (int k = 0; k < 3; ++k) {
-        cell[k] = static_cast<std::int64_t>(std::floor((p[k] - origin[k]) / tol));
+        const double x = (p[k] - origin[k]) / cell_size;
+        cell[k] = static_cast<std::int64_t>(std::floor(x));
+        const double frac = (x - static_cast<double>(cell[k])) * cell_size;
+        lo[k] = frac <= tol ? -1 : 0;
+        hi[k] = cell_size - frac <= tol ? 1 : 0;
       }
       int found = -1;
-      for (int dx = -1; dx <= 1 && found < 0; ++dx) {
-        for (int dy = -1; dy <= 1 && found < 0; ++dy) {
-          for (int dz = -1; dz <= 1 && found < 0; ++dz) {
-            auto it = grid.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
-            if (it == grid.end()) continue;
-            for (int r : it->second) {
+      for (int dx = lo[0]; dx <= hi[0]; ++dx) {
+        for (int dy = lo[1]; dy <= hi[1]; ++dy) {
+          for (int dz = lo[2]; dz <= hi[2]; ++dz) {
+            auto it = first.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
+            if (it == first.end()) continue;
+            for (int r = it->second; r >= 0; r = next[r]) {
               if ((V.row(rep_vertex[r]).transpose() - p).squaredNorm() <= tol2) {
-                found = r;
-                break;
+                // The earliest representative within tol.
+                if (found < 0 || r < found) found = r;
               }
             }
           }
@@ -86,7 +98,9 @@ std::vector<int> weld_vertices(const Eigen::MatrixX3d& V, const std::vector<char
       if (found < 0) {
         found = static_cast<int>(rep_vertex.size());
         rep_vertex.push_back(i);
-        grid[cell].push_back(found);
+        auto [it, inserted] = first.emplace(cell, found);
+        next.push_back(inserted ? -1 : it->second);
+        if (!inserted) it->second = found;
       }
       rep_of[i] = found;
     }

@@ -83,6 +83,10 @@ struct MeshTopology {
 };
 MeshTopology mesh_topology(const TriMesh& mesh);
 
+// True when every edge has at most two faces, no vertex is isolated and every vertex's faces form
+// a single fan (one cycle, or one open chain on the boundary).
+bool is_clean_manifold(const TriMesh& mesh);
+
 // Face component labels (0-based, by connectivity through shared vertices) and their count.
 std::vector<int> face_components(const TriMesh& mesh, int* num_components = nullptr);
 

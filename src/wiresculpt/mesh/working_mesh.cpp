@@ -16,12 +16,14 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/core/union_find.h"
 #include "wiresculpt/mesh/closest_point.h"
+#include "wiresculpt/mesh/clustering.h"
 #include "wiresculpt/mesh/repair.h"
 
 namespace ws {
@@ -35,8 +37,9 @@ using VertexIndex = SurfaceMesh::Vertex_index;
 namespace PMP = CGAL::Polygon_mesh_processing;
 namespace SMS = CGAL::Surface_mesh_simplification;
 
-// Projects remeshed vertices onto the repaired surface (not onto the previous pass's result), so
-// running the passes one by one does not let the surface drift.
+// Projects remeshed vertices onto the surface remeshing started from (the repaired mesh, or its
+// thinning), not onto the previous pass's result, so running the passes one by one does not let
+// the surface drift.
 struct ProjectToRepaired {
   const SurfaceMesh* mesh;
   const ClosestPointQuery* query;
@@ -47,44 +50,6 @@ struct ProjectToRepaired {
     return Point(q[0], q[1], q[2]);
   }
 };
-
-// True when every edge has at most two faces, no vertex is isolated and every vertex's faces form
-// a single fan (one cycle, or one open chain on the boundary).
-bool is_clean_manifold(const TriMesh& mesh) {
-  const EdgeTopology topo(mesh);
-  for (int c : topo.edge_face_count)
-    if (c > 2) return false;
-  const int nv = mesh.num_vertices();
-  // Per vertex: its incident faces and, per face, the two other corners; count link components.
-  std::vector<std::vector<std::array<int, 2>>> link(nv);
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      link[mesh.F(f, k)].push_back({mesh.F(f, (k + 1) % 3), mesh.F(f, (k + 2) % 3)});
-    }
-  }
-  for (int v = 0; v < nv; ++v) {
-    const auto& l = link[v];
-    if (l.empty()) return false;
-    // Union-find over the link's edges (segments between neighbour vertices).
-    std::vector<int> nodes;
-    for (const auto& s : l) {
-      nodes.push_back(s[0]);
-      nodes.push_back(s[1]);
-    }
-    std::sort(nodes.begin(), nodes.end());
-    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-    UnionFind link_sets(static_cast<int>(nodes.size()));
-    auto id = [&](int n) {
-      return static_cast<int>(std::lower_bound(nodes.begin(), nodes.end(), n) - nodes.begin());
-    };
-    int sets = static_cast<int>(nodes.size());
-    for (const auto& s : l) {
-      if (link_sets.unite(id(s[0]), id(s[1]))) --sets;
-    }
-    if (sets != 1) return false;
-  }
-  return true;
-}
 
 TriMesh to_tri_mesh(const SurfaceMesh& sm) {
   // sm has had its garbage collected: indices are contiguous.
@@ -105,15 +70,19 @@ TriMesh to_tri_mesh(const SurfaceMesh& sm) {
   return out;
 }
 
-// A dense input (far more vertices than the working mesh will have) is first thinned by edge
-// collapses, shortest edge first, each to its midpoint, until no edge is shorter than
-// kPresimplifyEdge * h; constrained edges (boundaries, creases) are never collapsed and their
-// vertices stay where they are. Remeshing then starts from a mesh a few times the working size
-// instead of doing all the collapses in its own slower loop, and its projection onto the
-// repaired (dense) surface removes the midpoints' small offsets (docs/method.md §1).
+// A dense input (far more vertices than the working mesh will have) is first thinned, by vertex
+// clustering (mesh/clustering.h) or, where that is refused, by edge collapses, shortest edge
+// first, each to its midpoint, until no edge is shorter than kPresimplifyEdge * h; constrained
+// edges (boundaries, creases) are never collapsed and their vertices stay where they are.
+// Remeshing then starts from a mesh a few times the working size instead of doing all the
+// collapses in its own slower loop (docs/method.md §1).
 constexpr double kPresimplifyEdge = 0.5;
 // ...when the input has more than this many times the working mesh's expected vertex count.
 constexpr double kPresimplifyFactor = 8.0;
+// The clustering's cell, times h: a little finer than the working mesh, so remeshing still has
+// vertices to choose from. Measured on three 750k-860k inputs against the edge collapses alone:
+// landmarks within 1.2% of the diagonal, best E within 4% (docs/benchmark_notes.md).
+constexpr double kClusterCell = 0.6;
 
 void presimplify(SurfaceMesh& sm, SurfaceMesh::Property_map<SurfaceMesh::Edge_index, bool> ecm,
                  double h) {
@@ -208,19 +177,34 @@ WorkingMesh make_working_mesh(const TriMesh& repaired, const WorkingMeshOptions&
   }
 
   const double h = working_edge_length(repaired, options);
+  // Expected working vertex count: area over the area per vertex of an equilateral mesh of edge h
+  // (two triangles of area sqrt(3)/4 h^2 per vertex).
+  const double expected_vertices = surface_area(repaired) / (std::sqrt(3.0) / 2.0 * h * h);
+  const bool dense = options.presimplify && static_cast<double>(repaired.num_vertices()) >
+                                                kPresimplifyFactor * expected_vertices;
+
+  // A dense input is thinned first by vertex clustering (linear time); where that would change the
+  // surface's topology or break its manifoldness, by edge collapses instead (below).
+  std::optional<ClusteredMesh> clustered;
+  if (dense) {
+    progress.report("simplify", 0.0);
+    clustered = cluster_vertices(repaired, {kClusterCell * h, options.feature_angle});
+    progress.check_cancel();
+  }
+  const TriMesh& start = clustered ? clustered->mesh : repaired;
 
   SurfaceMesh sm;
-  sm.reserve(static_cast<SurfaceMesh::size_type>(repaired.num_vertices()),
-             static_cast<SurfaceMesh::size_type>(3 * repaired.num_faces() / 2 + 3),
-             static_cast<SurfaceMesh::size_type>(repaired.num_faces()));
-  for (int i = 0; i < repaired.num_vertices(); ++i) {
-    sm.add_vertex(Point(repaired.V(i, 0), repaired.V(i, 1), repaired.V(i, 2)));
+  sm.reserve(static_cast<SurfaceMesh::size_type>(start.num_vertices()),
+             static_cast<SurfaceMesh::size_type>(3 * start.num_faces() / 2 + 3),
+             static_cast<SurfaceMesh::size_type>(start.num_faces()));
+  for (int i = 0; i < start.num_vertices(); ++i) {
+    sm.add_vertex(Point(start.V(i, 0), start.V(i, 1), start.V(i, 2)));
   }
-  for (int f = 0; f < repaired.num_faces(); ++f) {
+  for (int f = 0; f < start.num_faces(); ++f) {
     const auto face =
-        sm.add_face(VertexIndex(static_cast<SurfaceMesh::size_type>(repaired.F(f, 0))),
-                    VertexIndex(static_cast<SurfaceMesh::size_type>(repaired.F(f, 1))),
-                    VertexIndex(static_cast<SurfaceMesh::size_type>(repaired.F(f, 2))));
+        sm.add_face(VertexIndex(static_cast<SurfaceMesh::size_type>(start.F(f, 0))),
+                    VertexIndex(static_cast<SurfaceMesh::size_type>(start.F(f, 1))),
+                    VertexIndex(static_cast<SurfaceMesh::size_type>(start.F(f, 2))));
     if (face == SurfaceMesh::null_face()) {
       throw Error("working mesh: the input is not a manifold mesh (face " + std::to_string(f) +
                   "); repair it first");
@@ -238,19 +222,24 @@ WorkingMesh make_working_mesh(const TriMesh& repaired, const WorkingMeshOptions&
   if (options.feature_angle < 180.0) PMP::detect_sharp_edges(sm, options.feature_angle, ecm);
   for (auto e : sm.edges())
     if (sm.is_border(e)) ecm[e] = true;
-
-  // Expected working vertex count: area over the area per vertex of an equilateral mesh of edge h
-  // (two triangles of area sqrt(3)/4 h^2 per vertex).
-  const double expected_vertices = surface_area(repaired) / (std::sqrt(3.0) / 2.0 * h * h);
-  if (options.presimplify &&
-      static_cast<double>(repaired.num_vertices()) > kPresimplifyFactor * expected_vertices) {
-    progress.report("simplify", 0.0);
-    presimplify(sm, ecm, h);
-    progress.report("simplify", 1.0);
+  // On a clustered surface, the small folds clustering leaves are not creases: only edges
+  // between two of the input's crease vertices can be.
+  if (clustered) {
+    for (auto e : sm.edges()) {
+      if (!ecm[e] || sm.is_border(e)) continue;
+      const auto a = sm.vertex(e, 0), b = sm.vertex(e, 1);
+      ecm[e] = clustered->on_feature[a.idx()] && clustered->on_feature[b.idx()];
+    }
   }
 
-  const ClosestPointQuery query(repaired);
-  const ProjectToRepaired project{&sm, &query, &repaired};
+  if (dense && !clustered) presimplify(sm, ecm, h);
+  if (dense) progress.report("simplify", 1.0);
+
+  // Projection onto the clustered surface when there is one: its vertices are the input's and
+  // its edges a fraction of h, so it is within a few hundredths of h of the input's surface, and
+  // the input's own (large) surface needs no search tree.
+  const ClosestPointQuery query(start);
+  const ProjectToRepaired project{&sm, &query, &start};
   progress.report("remesh", 0.0);
   for (int it = 0; it < options.iterations; ++it) {
     progress.check_cancel();

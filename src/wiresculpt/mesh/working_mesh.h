@@ -28,8 +28,9 @@ struct WorkingMeshOptions {
   ResolutionMode mode = ResolutionMode::kFixed;
   bool remesh = true;  // false keeps the repaired mesh as it is
   int iterations = 3;  // isotropic remeshing passes
-  // A dense input (over 8 times the expected working vertex count) is thinned by edge collapses
-  // to edges of at least h / 2 before remeshing (docs/method.md §1).
+  // A dense input (over 8 times the expected working vertex count) is thinned before remeshing:
+  // by vertex clustering in cells of 0.6 h, or by edge collapses to edges of at least h / 2
+  // where clustering would change its topology (docs/method.md §1).
   bool presimplify = true;
   // Creases: edges whose faces' normals differ by more than this many degrees are kept as
   // constraints (split and collapsed along themselves, never flipped, their vertices not
