@@ -13,6 +13,10 @@
 
 namespace ws {
 
+const char* jig_support_kind_name(JigSupportKind kind) {
+  return kind == JigSupportKind::Side ? "side" : "under";
+}
+
 double JigOptions::default_span_mm() const { return std::max(25.0, 25.0 * wire_mm); }
 
 void JigOptions::validate() const {
@@ -42,6 +46,7 @@ constexpr double kSampleMm = 1.0;    // candidate spacing along the wire
 constexpr double kMaxSlope = 0.8;    // |tangent · up| at a clip: 53° from horizontal
 constexpr double kPostInClip = 0.6;  // how far a post reaches into its clip body
 constexpr double kCutterOver = 1.5;  // the groove cutter runs past the body at each end
+constexpr double kMaxArm = 15.0;     // a side clip's arm: at most this longer than the shortest
 
 // The sizes of a clip for this wire.
 struct ClipShape {
@@ -83,17 +88,47 @@ double cyclic_gap(double a, double b, double length) {
   return std::min(d, length - d);
 }
 
-// The open direction of a clip at a wire tangent: up, made perpendicular to the tangent.
-Vec3 open_direction(const Vec3& tangent, const Vec3& up) {
-  return (up - up.dot(tangent) * tangent).normalized();
+// The open direction of a clip at a wire tangent: `toward` (up for an under clip, away from the
+// arm for a side clip), made perpendicular to the tangent.
+Vec3 open_direction(const Vec3& tangent, const Vec3& toward) {
+  return (toward - toward.dot(tangent) * tangent).normalized();
 }
+
+// A box: centre ± half sizes along three orthonormal axes (the arms and braces of side clips).
+struct Box3 {
+  Vec3 centre = Vec3::Zero();
+  Vec3 axes[3] = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+  Vec3 half = Vec3::Zero();
+  // The box with square section of half side `half_side` from a to b (a ≠ b), its first axis
+  // horizontal (across `up`) unless a→b is vertical.
+  static Box3 along(const Vec3& a, const Vec3& b, double half_side, const Vec3& up) {
+    Box3 x;
+    x.centre = 0.5 * (a + b);
+    x.axes[2] = (b - a).normalized();
+    const Vec3 across = up.cross(x.axes[2]);
+    x.axes[0] = across.norm() > 1e-6 ? across.normalized() : any_perpendicular(x.axes[2]);
+    x.axes[1] = x.axes[2].cross(x.axes[0]).normalized();
+    x.half = Vec3(half_side, half_side, 0.5 * (b - a).norm());
+    return x;
+  }
+  double distance(const Vec3& p) const {
+    double d2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double out = std::abs((p - centre).dot(axes[k])) - half[k];
+      if (out > 0.0) d2 += out * out;
+    }
+    return std::sqrt(d2);
+  }
+};
 
 // One support at sample i, with its post and grip, if the wire there can take a clip; the
 // smallest clearance to the rest of the wire is in clearance_mm.
 struct Candidate {
   bool ok = false;
   JigSupport support;
-  double grip = 0.0;  // half length of the clip body along the wire
+  double grip = 0.0;              // half length of the clip body along the wire
+  Vec3 toward = Vec3::Zero();     // the clip's open direction before it is made ⟂ the wire
+  std::vector<Box3> arm;          // side clips: the arm and its brace
 };
 
 // Why candidates were turned down, for the message when none is left.
@@ -101,8 +136,58 @@ struct Rejections {
   int steep = 0, bent = 0, crowded = 0;
 };
 
-Candidate evaluate_candidate(const WireSamples& w, int i, const Vec3& up, double plate_top,
-                             const ClipShape& clip, const JigOptions& o, Rejections& why) {
+// A post's radii at the top and the foot for its height above the plate: thicker with height.
+double post_radius_top(double height, double cap) { return std::min(cap, 1.2 + 0.01 * height); }
+double post_radius_base(double height, double r_top) { return r_top + 0.3 + 0.015 * height; }
+
+// Within `reach` samples of i the clip follows the wire: bends gentle enough for its body, and
+// the open direction `toward` (or up, `slope_limit` > 0) not along the wire.
+bool clip_fits(const WireSamples& w, int i, int reach, const Vec3& toward, double max_dot,
+               const ClipShape& clip, Rejections& why) {
+  const int n = static_cast<int>(w.p.size());
+  for (int k = -reach; k <= reach; ++k) {
+    const int j = ((i + k) % n + n) % n;
+    if (std::abs(w.tangent[j].dot(toward)) > max_dot) return ++why.steep, false;
+    if (w.kappa[j] * (clip.half_width + 0.5) > 0.6) return ++why.bent, false;
+  }
+  return true;
+}
+
+// The smallest gap between the clip body at sample i (a segment between its ends, thickened by
+// the body's half diagonal) and the wire beyond the grip; only wire far enough along not to be
+// where the body holds it or leaves it counts. Stops below `enough`.
+double body_clearance(const WireSamples& w, int i, int reach, double grip, const ClipShape& clip,
+                      const JigOptions& o) {
+  const int n = static_cast<int>(w.p.size());
+  const Vec3 grip_a = w.p[((i - reach) % n + n) % n], grip_b = w.p[(i + reach) % n];
+  const double body_radius = std::sqrt(2.0) * clip.half_width;
+  double clearance = INFINITY;
+  for (int j = 0; j < n; ++j)
+    if (cyclic_gap(w.s[j], w.s[i], w.length) >
+        grip + kCutterOver + body_radius + clip.r_wire + o.post_clearance_mm + 1.0)
+      clearance = std::min(
+          clearance, point_segment_distance(w.p[j], grip_a, grip_b) - body_radius - clip.r_wire);
+  return clearance;
+}
+
+void fill_support(Candidate& c, const WireSamples& w, int i, double height, double r_top,
+                  double r_base, double clearance) {
+  JigSupport& s = c.support;
+  s.arc_mm = w.s[i];
+  s.grip_from_mm = std::fmod(w.s[i] - c.grip + w.length, w.length);
+  s.grip_to_mm = std::fmod(w.s[i] + c.grip, w.length);
+  s.point_mm = w.p[i];
+  s.mouth = open_direction(w.tangent[i], c.toward);
+  s.post_height_mm = height;
+  s.post_radius_base_mm = r_base;
+  s.post_radius_top_mm = r_top;
+  s.clearance_mm = clearance;
+  c.ok = true;
+}
+
+// An under clip at sample i: the post straight under the clip, the mouth up.
+Candidate evaluate_under(const WireSamples& w, int i, const Vec3& up, double plate_top,
+                         const ClipShape& clip, const JigOptions& o, Rejections& why) {
   Candidate c;
   const Vec3 p = w.p[i];
   const double slope = std::abs(w.tangent[i].dot(up));
@@ -110,46 +195,140 @@ Candidate evaluate_candidate(const WireSamples& w, int i, const Vec3& up, double
   const double cos_a = open_direction(w.tangent[i], up).dot(up);
   const double top_depth = -clip.bottom / cos_a - kPostInClip;  // below the wire's centre
   const double height = p.dot(up) - top_depth - plate_top;      // above the plate
-  const double r_top = std::min(0.8 * clip.half_width, 1.2 + 0.01 * height);  // inside the clip
-  const double r_base = r_top + 0.3 + 0.015 * height;
+  const double r_top = post_radius_top(height, 0.8 * clip.half_width);  // inside the clip
+  const double r_base = post_radius_base(height, r_top);
   const double grip = r_top + clip.r_wire + o.post_clearance_mm + 0.5;
-  // Within the grip the clip follows the wire: gentle enough bends, no steep stretch.
-  const int n = static_cast<int>(w.p.size());
   const int reach = static_cast<int>(std::ceil((grip + kCutterOver) / kSampleMm));
-  for (int k = -reach; k <= reach; ++k) {
-    const int j = ((i + k) % n + n) % n;
-    if (std::abs(w.tangent[j].dot(up)) > kMaxSlope + 0.1) return ++why.steep, c;
-    if (w.kappa[j] * (clip.half_width + 0.5) > 0.6) return ++why.bent, c;
-  }
+  if (!clip_fits(w, i, reach, up, kMaxSlope + 0.1, clip, why)) return c;
   const Vec3 post_top = p - top_depth * up;
   const Vec3 post_base = p - (p.dot(up) - plate_top) * up;
-  const Vec3 grip_a = w.p[((i - reach) % n + n) % n], grip_b = w.p[(i + reach) % n];
-  const double body_radius = std::sqrt(2.0) * clip.half_width;
+  const int n = static_cast<int>(w.p.size());
   double clearance = INFINITY;
   for (int j = 0; j < n; ++j) {
-    const double gap = cyclic_gap(w.s[j], w.s[i], w.length);
-    if (gap <= grip) continue;
+    if (cyclic_gap(w.s[j], w.s[i], w.length) <= grip) continue;
     double u = 0.0;
     const double to_axis = point_segment_distance(w.p[j], post_top, post_base, &u);
     clearance = std::min(clearance, to_axis - (r_top + u * (r_base - r_top)) - clip.r_wire);
-    if (gap > grip + kCutterOver + body_radius + clip.r_wire + o.post_clearance_mm + 1.0)
-      clearance = std::min(
-          clearance, point_segment_distance(w.p[j], grip_a, grip_b) - body_radius - clip.r_wire);
   }
+  clearance = std::min(clearance, body_clearance(w, i, reach, grip, clip, o));
   if (clearance < o.post_clearance_mm) return ++why.crowded, c;
-  c.ok = true;
   c.grip = grip;
-  JigSupport& s = c.support;
-  s.arc_mm = w.s[i];
-  s.grip_from_mm = std::fmod(w.s[i] - grip + w.length, w.length);
-  s.grip_to_mm = std::fmod(w.s[i] + grip, w.length);
-  s.point_mm = p;
-  s.base_mm = p - (p.dot(up) - plate_top) * up;
-  s.post_height_mm = height;
-  s.post_radius_base_mm = r_base;
-  s.post_radius_top_mm = r_top;
-  s.clearance_mm = clearance;
+  c.toward = up;
+  c.support.kind = JigSupportKind::Under;
+  c.support.base_mm = post_base;
+  c.support.post_top_mm = post_top;
+  c.support.arm_end_mm = post_top;
+  fill_support(c, w, i, height, r_top, r_base, clearance);
   return c;
+}
+
+// Half the length of a side clip's body along the wire: where the wire leaves it, it is clear of
+// the arm (the wire runs across the arm, which is as thick as 0.85 of the body).
+double side_grip(const ClipShape& clip, const JigOptions& o) {
+  return 1.2 * 0.85 * clip.half_width + clip.r_wire + o.post_clearance_mm + 0.5;
+}
+
+// A side clip at sample i with its arm along the horizontal unit `a` (from the clip towards the
+// post), `arm` mm from where it enters the clip body to the post's axis: the post, the arm and
+// its brace, and their smallest gap to the wire (the post to all of it, the arm and brace beyond
+// the grip, the body to the wire far along). Stops early once below post_clearance_mm.
+Candidate side_at(const WireSamples& w, int i, const Vec3& up, const Vec3& a, double arm,
+                  double plate_top, const ClipShape& clip, const JigOptions& o) {
+  Candidate c;
+  const Vec3 p = w.p[i];
+  const Vec3 mouth = open_direction(w.tangent[i], -a);
+  const double arm_half = 0.85 * clip.half_width;
+  const Vec3 arm_end = p - (-clip.bottom - kPostInClip) * mouth;  // inside the body's back
+  const Vec3 axis = arm_end + arm * a;                                  // on the post's axis
+  const double arm_z = arm_end.dot(up);
+  const double height = arm_z + 0.3 * arm_half - plate_top;
+  const double r_top = post_radius_top(height, arm_half - 0.35);  // inside the arm
+  const double r_base = post_radius_base(height, r_top);
+  const Vec3 post_top = axis + 0.3 * arm_half * up;
+  const Vec3 post_base = axis - (arm_z - plate_top) * up;
+  c.arm.push_back(Box3::along(arm_end, axis + (r_top + 0.5) * a, arm_half, up));
+  // The brace: 45° from the post up to the arm's underside, 0.6 of the way to the clip, so the
+  // arm overhangs only its last 40 % (docs/method.md §10).
+  const double d = std::min(0.6 * arm, arm_z - plate_top - 0.5);
+  if (d > 1.5)
+    c.arm.push_back(Box3::along(axis - d * up + 0.5 * r_top * (a - up).normalized(),
+                                axis - d * a - 0.3 * arm_half * up, 0.6 * arm_half, up));
+  c.grip = side_grip(clip, o);
+  const int n = static_cast<int>(w.p.size());
+  double clearance = INFINITY;
+  for (int j = 0; j < n && clearance >= o.post_clearance_mm; ++j) {
+    double u = 0.0;
+    const double to_axis = point_segment_distance(w.p[j], post_top, post_base, &u);
+    clearance = std::min(clearance, to_axis - (r_top + u * (r_base - r_top)) - clip.r_wire);
+    if (cyclic_gap(w.s[j], w.s[i], w.length) <= c.grip) continue;
+    for (const Box3& b : c.arm) clearance = std::min(clearance, b.distance(w.p[j]) - clip.r_wire);
+  }
+  if (clearance < o.post_clearance_mm) return c;
+  const int reach = static_cast<int>(std::ceil((c.grip + kCutterOver) / kSampleMm));
+  clearance = std::min(clearance, body_clearance(w, i, reach, c.grip, clip, o));
+  if (clearance < o.post_clearance_mm) return c;
+  c.toward = -a;
+  c.support.kind = JigSupportKind::Side;
+  c.support.base_mm = post_base;
+  c.support.post_top_mm = post_top;
+  c.support.arm_end_mm = arm_end;
+  c.support.arm_mm = arm;
+  fill_support(c, w, i, height, r_top, r_base, clearance);
+  return c;
+}
+
+// The arm directions tried around the wire at tangent t: square to the wire's horizontal part
+// on either side and 30° either way from there, or for nearly vertical wire every 30°.
+std::vector<Vec3> arm_directions(const Vec3& t, const Vec3& up) {
+  const Vec3 flat = t - t.dot(up) * up;
+  Vec3 e1, e2;
+  if (flat.norm() > 0.3) {
+    e1 = up.cross(flat).normalized();
+    e2 = up.cross(e1);
+  } else {
+    e1 = any_perpendicular(up);
+    e2 = up.cross(e1);
+  }
+  std::vector<Vec3> dirs;
+  const int step = flat.norm() > 0.3 ? 180 : 30;
+  for (int base = 0; base < 360; base += step)
+    for (int turn : flat.norm() > 0.3 ? std::vector<int>{0, -30, 30} : std::vector<int>{0}) {
+      const double angle = (base + turn) * std::numbers::pi / 180.0;
+      const Vec3 a = std::cos(angle) * e1 + std::sin(angle) * e2;
+      if (std::abs(a.dot(t)) <= 0.4) dirs.push_back(a);
+    }
+  return dirs;
+}
+
+// A side clip at sample i: of the arm directions, the one whose shortest clearing arm clears
+// the rest of the wire best (gaps beyond 2 mm over the clearance count the same; then the
+// shorter arm).
+Candidate evaluate_side(const WireSamples& w, int i, const Vec3& up, double plate_top,
+                        const ClipShape& clip, const JigOptions& o, Rejections& why) {
+  const double arm_half = 0.85 * clip.half_width;
+  const int reach = static_cast<int>(std::ceil((side_grip(clip, o) + kCutterOver) / kSampleMm));
+  Candidate best;
+  double best_key = -INFINITY;
+  for (const Vec3& a : arm_directions(w.tangent[i], up)) {
+    if (!clip_fits(w, i, reach, a, 0.7, clip, why)) continue;
+    for (double arm = arm_half + 1.0; arm <= arm_half + 1.0 + kMaxArm; arm += 1.0) {
+      Candidate c = side_at(w, i, up, a, arm, plate_top, clip, o);
+      if (!c.ok) continue;
+      const double key = std::min(c.support.clearance_mm, o.post_clearance_mm + 2.0) - 0.01 * arm;
+      if (key > best_key) best_key = key, best = std::move(c);
+      break;
+    }
+  }
+  if (!best.ok) ++why.crowded;
+  return best;
+}
+
+// A clip at sample i: under the wire where that works, else beside it.
+Candidate evaluate_candidate(const WireSamples& w, int i, const Vec3& up, double plate_top,
+                             const ClipShape& clip, const JigOptions& o, Rejections& why) {
+  Rejections ignored;
+  Candidate c = evaluate_under(w, i, up, plate_top, clip, o, ignored);
+  return c.ok ? c : evaluate_side(w, i, up, plate_top, clip, o, why);
 }
 
 // The greedy walk from `first`: the farthest candidate within the span each time (the nearest
@@ -289,7 +468,7 @@ TriMesh box(const Vec3& centre, const Vec3 axes[3], const Vec3& half) {
 
 // The clip at a support: its body (a rectangle swept along the wire) and its groove cutter (a
 // circle of the groove radius swept a little further).
-void clip_meshes(const ClosedBSpline& wire, const JigSupport& s, double grip, const Vec3& up,
+void clip_meshes(const ClosedBSpline& wire, const JigSupport& s, double grip, const Vec3& toward,
                  const ClipShape& clip, const JigOptions& o, TriMesh& body, TriMesh& cutter) {
   auto along = [&](double from, double to, double step) {
     const int n = std::max(2, static_cast<int>(std::ceil((to - from) / step)) + 1);
@@ -301,7 +480,7 @@ void clip_meshes(const ClosedBSpline& wire, const JigSupport& s, double grip, co
                     std::vector<Vec3>& open) {
     for (Eigen::Index k = 0; k < t.size(); ++k) {
       const Vec3 tan = wire.derivative(t[k], 1).normalized();
-      const Vec3 op = open_direction(tan, up);
+      const Vec3 op = open_direction(tan, toward);
       path.push_back(wire.evaluate(t[k]));
       open.push_back(op);
       side.push_back(op.cross(tan));
@@ -681,10 +860,11 @@ std::vector<TriMesh> held_parts(const ClosedBSpline& wire, const std::vector<Can
     jig.supports.push_back(c.support);
     const JigSupport& s = c.support;
     TriMesh body, cutter;
-    clip_meshes(wire, s, c.grip, up, clip, o, body, cutter);
-    const TriMesh post = frustum(s.base_mm - 1.0 * up, s.base_mm + s.post_height_mm * up,
-                                 s.post_radius_base_mm, s.post_radius_top_mm, o.segments);
-    const TriMesh holder[] = {post, body};
+    clip_meshes(wire, s, c.grip, c.toward, clip, o, body, cutter);
+    std::vector<TriMesh> holder{frustum(s.base_mm - 1.0 * up, s.post_top_mm, s.post_radius_base_mm,
+                                        s.post_radius_top_mm, o.segments),
+                                body};
+    for (const Box3& b : c.arm) holder.push_back(box(b.centre, b.axes, b.half));
     parts.push_back(solid_difference(solid_union(holder), cutter));
     const double r = s.post_radius_base_mm + 3.0;
     lo1 = std::min(lo1, s.base_mm.dot(e1) - r), hi1 = std::max(hi1, s.base_mm.dot(e1) + r);

@@ -5,13 +5,19 @@
 // a print clearance; the groove's mouth is narrower than the wire, so the wire snaps in. Fabricable
 // wire art is held this way by Tojo, Shamir, Bickel and Umetani ("Fabricable 3D Wire Art",
 // SIGGRAPH 2024); the supports here are chosen on the curve itself:
-// - candidates every 1 mm of wire where the wire is no steeper than 30° from horizontal, bends
-//   gently enough for the clip to follow it, and where the post (a vertical frustum, thicker with
-//   height) and the clip clear every other part of the wire by post_clearance_mm;
+// - candidates every 1 mm of wire that bends gently enough for a clip to follow it. Where the
+//   wire is within 53° of horizontal and a vertical post straight under the clip clears the rest
+//   of the wire, an "under" clip: the post (a vertical frustum, thicker with height) stands under
+//   the clip, whose mouth opens upwards. Elsewhere (steep or vertical wire, or wire below the
+//   clip) a "side" clip: the post stands beside the wire, rises straight to the support's height
+//   and a short horizontal arm, braced at 45° from the post below it, reaches to the clip, whose
+//   groove follows the wire and whose mouth opens away from the arm; of the arm directions
+//   around the wire the one that clears the rest of the wire best, with the shortest arm that
+//   clears it. Post, arm, brace and clip keep post_clearance_mm from every other part of the wire;
 // - a greedy walk along the closed wire picks the farthest candidate within span_mm of the last
 //   support, from several starts, keeping the plan with the shortest largest gap and then the
 //   fewest supports.
-// The solid is (plate ∪ posts ∪ clip bodies) − grooves, made by corefinement (solids.h), so it is
+// The solid is (plate ∪ posts ∪ arms ∪ clip bodies) − grooves, made by corefinement (solids.h), so it is
 // one closed, manifold solid without self-intersections. Units: mm, in the wire's coordinates.
 #pragma once
 
@@ -40,12 +46,23 @@ struct JigOptions {
   void validate() const;
 };
 
+enum class JigSupportKind {
+  Under,  // post straight under the clip, mouth up
+  Side,   // post beside the wire, a horizontal arm to the clip, mouth away from the arm
+};
+const char* jig_support_kind_name(JigSupportKind kind);  // "under", "side"
+
 struct JigSupport {
+  JigSupportKind kind = JigSupportKind::Under;
   double arc_mm = 0.0;        // where the clip's centre holds the wire, arc length from the start
   double grip_from_mm = 0.0;  // the stretch the clip's groove holds (may wrap past the start:
   double grip_to_mm = 0.0;    // from > to then)
   Vec3 point_mm = Vec3::Zero();  // the wire's centre at arc_mm
   Vec3 base_mm = Vec3::Zero();   // the foot of the post on the plate
+  Vec3 post_top_mm = Vec3::Zero();  // the top of the post's axis
+  Vec3 arm_end_mm = Vec3::Zero();   // side: where the arm enters the clip body (else the post top)
+  Vec3 mouth = Vec3::Zero();        // the direction the clip's mouth opens at arc_mm (unit)
+  double arm_mm = 0.0;              // side: the arm's length from the post's axis to the clip
   double post_height_mm = 0.0;
   double post_radius_base_mm = 0.0, post_radius_top_mm = 0.0;
   double clearance_mm = 0.0;  // the smallest gap between this post or clip and the wire elsewhere

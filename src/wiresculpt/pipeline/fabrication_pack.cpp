@@ -93,7 +93,9 @@ std::string jig_md(const Jig& jig) {
     << " holds the wire while you bend and solder it (picture: `jig.svg`): a base plate, "
     << jig.supports.size() << " posts and on each a clip whose groove ("
     << fixed_decimals(jig.groove_diameter_mm, 2)
-    << " mm) takes the wire; press the wire in from above and it snaps in. It is in the wire's "
+    << " mm) takes the wire; press the wire in past the clip's mouth and it snaps in (from above "
+       "for a clip on a post under the wire, from the side away from the arm for a side clip on "
+       "steep wire). It is in the wire's "
        "coordinates (the same as `wire.obj` and `tube.stl`); lay it on its plate in the slicer. "
     << "Volume " << fixed_decimals(jig.volume_mm3 / 1000.0, 1) << " cm³, plate "
     << fixed_decimals(jig.footprint_mm[0], 0) << " x " << fixed_decimals(jig.footprint_mm[1], 0)
@@ -117,13 +119,17 @@ std::string jig_md(const Jig& jig) {
     o << "\n";
   }
   o << "Clips in order along the wire (mm of wire from the START mark, as in steps.md):\n\n"
-    << "| clip | at (mm of wire) | holds from | to | position | post height |\n"
-    << "|---|---|---|---|---|---|\n";
+    << "| clip | at (mm of wire) | holds from | to | position | post height | kind |\n"
+    << "|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < jig.supports.size(); ++i) {
     const JigSupport& s = jig.supports[i];
     o << "| J" << i + 1 << " | " << fixed_decimals(s.arc_mm, 1) << " | "
       << fixed_decimals(s.grip_from_mm, 1) << " | " << fixed_decimals(s.grip_to_mm, 1) << " | "
-      << xyz_mm(s.point_mm) << " | " << fixed_decimals(s.post_height_mm, 1) << " mm |\n";
+      << xyz_mm(s.point_mm) << " | " << fixed_decimals(s.post_height_mm, 1) << " mm | "
+      << (s.kind == JigSupportKind::Side
+              ? "side: arm " + fixed_decimals(s.arm_mm, 0) + " mm, snap in sideways"
+              : std::string("under: snap in from above"))
+      << " |\n";
   }
   return o.str();
 }
@@ -131,11 +137,15 @@ std::string jig_md(const Jig& jig) {
 nlohmann::json jig_json(const Jig& jig, const JigOptions& o) {
   nlohmann::json supports = nlohmann::json::array();
   for (const JigSupport& s : jig.supports)
-    supports.push_back({{"arc_mm", s.arc_mm},
+    supports.push_back({{"kind", jig_support_kind_name(s.kind)},
+                        {"arc_mm", s.arc_mm},
                         {"grip_from_mm", s.grip_from_mm},
                         {"grip_to_mm", s.grip_to_mm},
                         {"point_mm", json_vec(s.point_mm)},
                         {"base_mm", json_vec(s.base_mm)},
+                        {"post_top_mm", json_vec(s.post_top_mm)},
+                        {"arm_mm", s.arm_mm},
+                        {"mouth", json_vec(s.mouth)},
                         {"post_height_mm", s.post_height_mm},
                         {"post_radius_base_mm", s.post_radius_base_mm},
                         {"post_radius_top_mm", s.post_radius_top_mm},
