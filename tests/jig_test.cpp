@@ -15,6 +15,7 @@
 #include "support/mesh_checks.h"
 #include "support/models.h"
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/core/vectors.h"
 #include "wiresculpt/export/curve_readers.h"
 #include "wiresculpt/fabricate/solids.h"
 #include "wiresculpt/mesh/closest_point.h"
@@ -171,6 +172,100 @@ TEST(Jig, TorusKnotStandingOnItsSideAndFlat) {
     EXPECT_NEAR(back.volume, jig.volume_mm3, 1e-6 * jig.volume_mm3);
     std::filesystem::remove_all(stl.parent_path());
   }
+}
+
+// A tall thin loop standing upright (120 mm high, 40 mm wide, a little out of its plane): most of
+// it is steeper than an under clip allows, and a post under its top would meet its bottom. Side
+// clips hold the steep legs, so no stretch is left over the span; every post stays clear of the
+// whole wire, every arm and clip clear of it beyond its grip, the mouth of each side clip opens
+// away from its post, and the solid holds the wire in its grooves.
+ClosedBSpline tall_loop() {
+  const int samples = 80;
+  Eigen::MatrixX3d P(samples, 3);
+  for (int i = 0; i < samples; ++i) {
+    const double t = 2.0 * M_PI * i / samples;
+    P.row(i) << 20.0 * std::cos(t), 60.0 + 60.0 * std::sin(t), 5.0 * std::sin(2.0 * t);
+  }
+  return make_closed_bspline(P);
+}
+
+TEST(Jig, SideClipsHoldASteepLoop) {
+  const ClosedBSpline loop = tall_loop();
+  const Vec3 up = Vec3::UnitY();
+  JigOptions o;
+  const Jig jig = make_jig(loop, up, o);
+  ASSERT_FALSE(jig.supports.empty());
+  EXPECT_LE(jig.largest_span_mm, o.span()) << jig.supports.size() << " supports";
+  EXPECT_TRUE(jig.notes.empty());
+  std::vector<Grip> grips;
+  std::vector<double> arcs;
+  const Eigen::MatrixX3d pts = loop.sample_by_arc_length(0.25);
+  const double L = loop.length(), r_wire = 0.5 * o.wire_mm;
+  int steep_sides = 0;
+  for (const JigSupport& s : jig.supports) {
+    SCOPED_TRACE("support at " + std::to_string(s.arc_mm) + " mm, " +
+                 jig_support_kind_name(s.kind));
+    grips.push_back({s.grip_from_mm, s.grip_to_mm});
+    arcs.push_back(s.arc_mm);
+    EXPECT_GE(s.clearance_mm, o.post_clearance_mm);
+    EXPECT_GT(s.post_radius_base_mm, s.post_radius_top_mm);
+    const Vec3 tangent = loop.derivative(loop.parameter_at_length(s.arc_mm), 1).normalized();
+    EXPECT_NEAR(s.mouth.norm(), 1.0, 1e-9);
+    EXPECT_NEAR(s.mouth.dot(tangent), 0.0, 1e-9);
+    // The post is straight and upright, from the plate to the support's height.
+    const Vec3 foot = s.base_mm, top = s.post_top_mm;
+    EXPECT_NEAR((top - foot).normalized().dot(up), 1.0, 1e-9);
+    EXPECT_NEAR((top - foot).norm(), s.post_height_mm, 1e-9);
+    if (s.kind == JigSupportKind::Side) {
+      if (std::abs(tangent.dot(up)) > 0.8) ++steep_sides;
+      // The arm is short and about horizontal (the post's top a little above its axis), and the
+      // mouth opens away from it.
+      Vec3 to_post = top - s.arm_end_mm;
+      EXPECT_LT(std::abs(to_post.dot(up)), 1.0);
+      to_post -= to_post.dot(up) * up;
+      EXPECT_NEAR(to_post.norm(), s.arm_mm, 1e-9);
+      EXPECT_GT(s.arm_mm, 0.0);
+      EXPECT_LE(s.arm_mm, 25.0);
+      EXPECT_LT(s.mouth.dot(to_post.normalized()), -0.5);
+    }
+    // The post clears the wire everywhere but at an under clip's own grip.
+    for (int i = 0; i < pts.rows(); ++i) {
+      const double arc = L * i / pts.rows();
+      if (s.kind == JigSupportKind::Under && in_stretch(arc, s.grip_from_mm, s.grip_to_mm, 0.5, L))
+        continue;
+      double u = 0.0;
+      const Vec3 p = pts.row(i).transpose();
+      const double gap = point_segment_distance(p, foot, top, &u) -
+                         (s.post_radius_base_mm + u * (s.post_radius_top_mm - s.post_radius_base_mm));
+      EXPECT_GE(gap - r_wire, o.post_clearance_mm - 0.05) << "at " << arc << " mm of wire";
+    }
+  }
+  EXPECT_GE(steep_sides, 4) << jig.supports.size() << " supports";
+  check_jig(jig.solid, loop, grips, arcs, o.wire_mm, o.clearance_mm, o.span(),
+            o.post_clearance_mm);
+  EXPECT_TRUE(jig.fits_bed);
+  // Split for a small bed, every side post stands on one part (its foot within the part's plate).
+  JigOptions small = o;
+  small.bed_mm = 0.8 * std::max(jig.footprint_mm[0], jig.footprint_mm[1]);
+  const Jig split = make_jig(loop, up, small);
+  EXPECT_GT(split.parts, 1) << (split.notes.empty() ? "" : split.notes.back());
+  {
+    std::vector<int> held(split.supports.size(), 0);
+    for (const JigPart& p : split.pieces) {
+      const SolidCheck c = check_solid(p.solid);
+      EXPECT_TRUE(c.valid()) << p.label << ": " << c.problem();
+      EXPECT_EQ(c.components, 1) << p.label;
+      for (int k : p.supports) ++held[k];
+    }
+    for (int n : held) EXPECT_EQ(n, 1);
+  }
+  // Written as STL (single precision) and read back, still a valid solid.
+  const std::filesystem::path stl = test::temp_dir("jig_loop") / "jig.stl";
+  write_stl(stl, jig.solid);
+  const SolidCheck back = check_solid(weld(read_mesh(stl).mesh));
+  EXPECT_TRUE(back.valid()) << back.problem();
+  EXPECT_EQ(back.components, 1);
+  std::filesystem::remove_all(stl.parent_path());
 }
 
 // A plate larger than the bed is cut into labelled parts: each fits the bed and is one closed,
