@@ -149,9 +149,12 @@ TEST(Jig, TorusKnotStandingOnItsSideAndFlat) {
         }(),
         1e-9);
     // Lying flat (z up) every stretch can be reached from below; standing on its side (y up)
-    // the steep parts cannot, and the jig says so.
+    // the steep parts are held by side clips, so both keep within the span.
     const bool flat = up.z() == 1.0;
-    check_jig(jig.solid, knot, grips, arcs, o.wire_mm, o.clearance_mm, flat ? o.span() : 0.0,
+    int sides = 0;
+    for (const JigSupport& s : jig.supports) sides += s.kind == JigSupportKind::Side;
+    if (!flat) EXPECT_GT(sides, 0);
+    check_jig(jig.solid, knot, grips, arcs, o.wire_mm, o.clearance_mm, o.span(),
               o.post_clearance_mm);
     EXPECT_EQ(jig.notes.empty(), jig.largest_span_mm <= o.span());
     // Taller posts are thicker.
@@ -338,16 +341,25 @@ TEST(Jig, PackHasAJigThatHoldsItsWire) {
     grips.push_back({s["grip_from_mm"].get<double>(), s["grip_to_mm"].get<double>()});
     arcs.push_back(s["arc_mm"].get<double>());
   }
-  // Spot's wire runs steeply round the legs, where no clip can hold it from below: the report says
-  // how long the longest unsupported stretch is, and says so when it is over the limit.
+  // Spot's wire runs steeply down and up the legs, where no clip can hold it from below: side
+  // clips hold it there, and no stretch is left longer than the limit.
   EXPECT_EQ(j["span_limit_mm"].get<double>(), 30.0);
   const double largest = j["largest_unsupported_span_mm"].get<double>();
+  EXPECT_LE(largest, 30.0);
   EXPECT_EQ(largest > 30.0, !j["notes"].empty()) << largest;
+  int sides = 0;
+  for (const auto& s : j["supports"]) {
+    const std::string kind = s["kind"].get<std::string>();
+    EXPECT_TRUE(kind == "under" || kind == "side") << kind;
+    sides += kind == "side";
+  }
+  EXPECT_GT(sides, 0);
   EXPECT_TRUE(j["fits_bed"].get<bool>());
   EXPECT_EQ(j["parts"].get<int>(), 1);
   // The wire as the pack's curve file has it (the same spline the jig was made for).
   const std::string md = slurp(d / "pack" / "report.md");
   EXPECT_NE(md.find("| J1 |"), std::string::npos);
+  EXPECT_NE(md.find("| side: arm "), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(d / "pack" / "jig.svg"));
   // jig.obj and jig.stl hold the same triangles, with vertices already at single precision.
   const TriMesh solid = read_mesh(d / "pack" / "jig.obj").mesh;
