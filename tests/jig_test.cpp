@@ -8,8 +8,8 @@
 
 #include <cmath>
 #include <map>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "support/cli.h"
 #include "support/mesh_checks.h"
@@ -238,14 +238,14 @@ TEST(Jig, SideClipsHoldASteepLoop) {
         continue;
       double u = 0.0;
       const Vec3 p = pts.row(i).transpose();
-      const double gap = point_segment_distance(p, foot, top, &u) -
-                         (s.post_radius_base_mm + u * (s.post_radius_top_mm - s.post_radius_base_mm));
+      const double gap =
+          point_segment_distance(p, foot, top, &u) -
+          (s.post_radius_base_mm + u * (s.post_radius_top_mm - s.post_radius_base_mm));
       EXPECT_GE(gap - r_wire, o.post_clearance_mm - 0.05) << "at " << arc << " mm of wire";
     }
   }
   EXPECT_GE(steep_sides, 4) << jig.supports.size() << " supports";
-  check_jig(jig.solid, loop, grips, arcs, o.wire_mm, o.clearance_mm, o.span(),
-            o.post_clearance_mm);
+  check_jig(jig.solid, loop, grips, arcs, o.wire_mm, o.clearance_mm, o.span(), o.post_clearance_mm);
   EXPECT_TRUE(jig.fits_bed);
   // Split for a small bed, every side post stands on one part (its foot within the part's plate).
   JigOptions small = o;
@@ -396,7 +396,8 @@ TEST(Jig, PackHasAJigThatHoldsItsWire) {
       const SolidCheck back = check_solid(weld(read_mesh(d / "split" / file).mesh));
       EXPECT_TRUE(back.valid()) << file << ": " << back.problem();
       const BoundingBox b = bounding_box(read_mesh(d / "split" / file).mesh.V);
-      const Vec3 up(js["up"][0].get<double>(), js["up"][1].get<double>(), js["up"][2].get<double>());
+      const Vec3 up(js["up"][0].get<double>(), js["up"][1].get<double>(),
+                    js["up"][2].get<double>());
       const Vec3 e = b.extent();
       // The two sides across the up axis fit the bed.
       for (int k = 0; k < 3; ++k)

@@ -126,9 +126,9 @@ struct Box3 {
 struct Candidate {
   bool ok = false;
   JigSupport support;
-  double grip = 0.0;              // half length of the clip body along the wire
-  Vec3 toward = Vec3::Zero();     // the clip's open direction before it is made ⟂ the wire
-  std::vector<Box3> arm;          // side clips: the arm and its brace
+  double grip = 0.0;           // half length of the clip body along the wire
+  Vec3 toward = Vec3::Zero();  // the clip's open direction before it is made ⟂ the wire
+  std::vector<Box3> arm;       // side clips: the arm and its brace
 };
 
 // Why candidates were turned down, for the message when none is left.
@@ -193,8 +193,8 @@ Candidate evaluate_under(const WireSamples& w, int i, const Vec3& up, double pla
   const double slope = std::abs(w.tangent[i].dot(up));
   if (slope > kMaxSlope) return ++why.steep, c;
   const double cos_a = open_direction(w.tangent[i], up).dot(up);
-  const double top_depth = -clip.bottom / cos_a - kPostInClip;  // below the wire's centre
-  const double height = p.dot(up) - top_depth - plate_top;      // above the plate
+  const double top_depth = -clip.bottom / cos_a - kPostInClip;          // below the wire's centre
+  const double height = p.dot(up) - top_depth - plate_top;              // above the plate
   const double r_top = post_radius_top(height, 0.8 * clip.half_width);  // inside the clip
   const double r_base = post_radius_base(height, r_top);
   const double grip = r_top + clip.r_wire + o.post_clearance_mm + 0.5;
@@ -228,6 +228,31 @@ double side_grip(const ClipShape& clip, const JigOptions& o) {
   return 1.2 * 0.85 * clip.half_width + clip.r_wire + o.post_clearance_mm + 0.5;
 }
 
+// A side clip's arm (docs/method.md §10): a box from inside the back of the clip body to just
+// past the post's axis (`length` along a), as wide and as tall as the body's back seen along the
+// arm (at least 0.85 of the body's width), so that no part of the body hangs below or beside it
+// in the air when printed.
+Box3 arm_web(const WireSamples& w, int i, const Vec3& a, const Vec3& arm_end, double length,
+             double grip, const ClipShape& clip, const Vec3& up) {
+  const int n = static_cast<int>(w.p.size());
+  const double arm_half = 0.85 * clip.half_width;
+  const Vec3 across = up.cross(a).normalized();
+  double lo_x = -arm_half, hi_x = arm_half, lo_z = -arm_half, hi_z = arm_half;
+  const int reach = static_cast<int>(std::floor((grip - 0.5) / kSampleMm));
+  for (int k = -reach; k <= reach; ++k) {
+    const int j = ((i + k) % n + n) % n;
+    const Vec3 back =
+        w.p[j] - (-clip.bottom - kPostInClip) * open_direction(w.tangent[j], -a) - arm_end;
+    lo_x = std::min(lo_x, back.dot(across)), hi_x = std::max(hi_x, back.dot(across));
+    lo_z = std::min(lo_z, back.dot(up)), hi_z = std::max(hi_z, back.dot(up));
+  }
+  Box3 b;
+  b.axes[0] = across, b.axes[1] = up, b.axes[2] = a;
+  b.half = Vec3(0.5 * (hi_x - lo_x), 0.5 * (hi_z - lo_z), 0.5 * length);
+  b.centre = arm_end + 0.5 * (lo_x + hi_x) * across + 0.5 * (lo_z + hi_z) * up + 0.5 * length * a;
+  return b;
+}
+
 // A side clip at sample i with its arm along the horizontal unit `a` (from the clip towards the
 // post), `arm` mm from where it enters the clip body to the post's axis: the post, the arm and
 // its brace, and their smallest gap to the wire (the post to all of it, the arm and brace beyond
@@ -239,29 +264,39 @@ Candidate side_at(const WireSamples& w, int i, const Vec3& up, const Vec3& a, do
   const Vec3 mouth = open_direction(w.tangent[i], -a);
   const double arm_half = 0.85 * clip.half_width;
   const Vec3 arm_end = p - (-clip.bottom - kPostInClip) * mouth;  // inside the body's back
-  const Vec3 axis = arm_end + arm * a;                                  // on the post's axis
+  const Vec3 axis = arm_end + arm * a;                            // on the post's axis
   const double arm_z = arm_end.dot(up);
   const double height = arm_z + 0.3 * arm_half - plate_top;
   const double r_top = post_radius_top(height, arm_half - 0.35);  // inside the arm
   const double r_base = post_radius_base(height, r_top);
   const Vec3 post_top = axis + 0.3 * arm_half * up;
   const Vec3 post_base = axis - (arm_z - plate_top) * up;
-  c.arm.push_back(Box3::along(arm_end, axis + (r_top + 0.5) * a, arm_half, up));
-  // The brace: 45° from the post up to the arm's underside, 0.6 of the way to the clip, so the
-  // arm overhangs only its last 40 % (docs/method.md §10).
-  const double d = std::min(0.6 * arm, arm_z - plate_top - 0.5);
-  if (d > 1.5)
-    c.arm.push_back(Box3::along(axis - d * up + 0.5 * r_top * (a - up).normalized(),
-                                axis - d * a - 0.3 * arm_half * up, 0.6 * arm_half, up));
   c.grip = side_grip(clip, o);
+  c.arm.push_back(arm_web(w, i, a, arm_end, arm + r_top + 0.5, c.grip, clip, up));
+  // The brace: from the post up to the arm's underside at 45° or steeper, 0.6 of the way to the
+  // clip, so the arm's underside overhangs only its last 40 % (docs/method.md §10).
+  const Box3& web = c.arm.front();
+  const double web_low = web.centre.dot(up) - web.half.y();
+  const double d = std::min(0.6 * arm, web_low - plate_top - 0.5);
+  if (d > 1.5)
+    c.arm.push_back(
+        Box3::along(axis + (web_low - arm_z - d) * up + 0.5 * r_top * (a - up).normalized(),
+                    axis + (web_low - arm_z + 0.35 * arm_half) * up - d * a, 0.6 * arm_half, up));
   const int n = static_cast<int>(w.p.size());
   double clearance = INFINITY;
   for (int j = 0; j < n && clearance >= o.post_clearance_mm; ++j) {
     double u = 0.0;
     const double to_axis = point_segment_distance(w.p[j], post_top, post_base, &u);
     clearance = std::min(clearance, to_axis - (r_top + u * (r_base - r_top)) - clip.r_wire);
-    if (cyclic_gap(w.s[j], w.s[i], w.length) <= c.grip) continue;
-    for (const Box3& b : c.arm) clearance = std::min(clearance, b.distance(w.p[j]) - clip.r_wire);
+    const double gap = cyclic_gap(w.s[j], w.s[i], w.length);
+    if (gap <= c.grip) continue;
+    // Where the wire leaves the body it passes the ends of the web behind it no closer than the
+    // body's own ends; beyond that stretch the web, like the body, keeps its distance.
+    if (gap > c.grip + kCutterOver + clip.r_wire + o.post_clearance_mm + 1.0)
+      for (const Box3& b : c.arm) clearance = std::min(clearance, b.distance(w.p[j]) - clip.r_wire);
+    else
+      clearance = std::min(
+          clearance, point_segment_distance(w.p[j], arm_end, axis) - 1.2 * arm_half - clip.r_wire);
   }
   if (clearance < o.post_clearance_mm) return c;
   const int reach = static_cast<int>(std::ceil((c.grip + kCutterOver) / kSampleMm));

@@ -17,8 +17,9 @@
 // - a greedy walk along the closed wire picks the farthest candidate within span_mm of the last
 //   support, from several starts, keeping the plan with the shortest largest gap and then the
 //   fewest supports.
-// The solid is (plate ∪ posts ∪ arms ∪ clip bodies) − grooves, made by corefinement (solids.h), so it is
-// one closed, manifold solid without self-intersections. Units: mm, in the wire's coordinates.
+// The solid is (plate ∪ posts ∪ arms ∪ clip bodies) − grooves, made by corefinement (solids.h), so
+// it is one closed, manifold solid without self-intersections. Units: mm, in the wire's
+// coordinates.
 #pragma once
 
 #include <string>
@@ -57,8 +58,8 @@ struct JigSupport {
   double arc_mm = 0.0;        // where the clip's centre holds the wire, arc length from the start
   double grip_from_mm = 0.0;  // the stretch the clip's groove holds (may wrap past the start:
   double grip_to_mm = 0.0;    // from > to then)
-  Vec3 point_mm = Vec3::Zero();  // the wire's centre at arc_mm
-  Vec3 base_mm = Vec3::Zero();   // the foot of the post on the plate
+  Vec3 point_mm = Vec3::Zero();     // the wire's centre at arc_mm
+  Vec3 base_mm = Vec3::Zero();      // the foot of the post on the plate
   Vec3 post_top_mm = Vec3::Zero();  // the top of the post's axis
   Vec3 arm_end_mm = Vec3::Zero();   // side: where the arm enters the clip body (else the post top)
   Vec3 mouth = Vec3::Zero();        // the direction the clip's mouth opens at arc_mm (unit)
@@ -72,9 +73,9 @@ struct JigSupport {
 // with the posts and clips standing on it, keyed to its neighbours (a tab into a slot with the
 // print clearance) and labelled.
 struct JigPart {
-  std::string label;          // "A", "B", ...: engraved in the plate
-  bool label_on_top = true;   // else engraved, mirrored, on the underside (no room on top)
-  TriMesh solid;              // closed, manifold, at single precision, in place in the assembly
+  std::string label;         // "A", "B", ...: engraved in the plate
+  bool label_on_top = true;  // else engraved, mirrored, on the underside (no room on top)
+  TriMesh solid;             // closed, manifold, at single precision, in place in the assembly
   BoundingBox box;
   double volume_mm3 = 0.0;
   double label_mm3 = 0.0;     // the engraving's volume
@@ -95,7 +96,7 @@ struct Jig {
   int parts = 1;                        // 1: `solid`; more: `pieces`
   std::vector<JigPart> pieces;          // when the whole does not fit the bed, the parts
   double key_clearance_mm3 = 0.0;       // plate volume the cuts and the keys' play take away
-  std::vector<std::string> notes;  // what a maker should know (a span that could not be met)
+  std::vector<std::string> notes;       // what a maker should know (a span that could not be met)
 };
 
 // The jig for a closed wire in mm standing with `up` pointing up. When no place on the wire can

@@ -153,13 +153,14 @@ nlohmann::json jig_json(const Jig& jig, const JigOptions& o) {
   nlohmann::json pieces = nlohmann::json::array(), files = nlohmann::json::array();
   for (const JigPart& p : jig.pieces) {
     files.push_back(jig_part_file(p));
-    pieces.push_back({{"label", p.label},
-                      {"file", jig_part_file(p)},
-                      {"label_on_top", p.label_on_top},
-                      {"supports", p.supports},
-                      {"volume_mm3", p.volume_mm3},
-                      {"bounding_box_mm", {{"min", json_vec(p.box.min)}, {"max", json_vec(p.box.max)}}},
-                      {"triangles", p.solid.num_faces()}});
+    pieces.push_back(
+        {{"label", p.label},
+         {"file", jig_part_file(p)},
+         {"label_on_top", p.label_on_top},
+         {"supports", p.supports},
+         {"volume_mm3", p.volume_mm3},
+         {"bounding_box_mm", {{"min", json_vec(p.box.min)}, {"max", json_vec(p.box.max)}}},
+         {"triangles", p.solid.num_faces()}});
   }
   if (jig.pieces.empty()) files.push_back("jig.stl");
   return {{"made", true},
