@@ -141,7 +141,8 @@ double post_radius_top(double height, double cap) { return std::min(cap, 1.2 + 0
 double post_radius_base(double height, double r_top) { return r_top + 0.3 + 0.015 * height; }
 
 // Within `reach` samples of i the clip follows the wire: bends gentle enough for its body, and
-// the open direction `toward` (or up, `slope_limit` > 0) not along the wire.
+// |tangent · toward| at most max_dot (an under clip: the wire not too steep; a side clip: the arm
+// not along the wire, so the clip's frame does not turn over).
 bool clip_fits(const WireSamples& w, int i, int reach, const Vec3& toward, double max_dot,
                const ClipShape& clip, Rejections& why) {
   const int n = static_cast<int>(w.p.size());
@@ -155,7 +156,7 @@ bool clip_fits(const WireSamples& w, int i, int reach, const Vec3& toward, doubl
 
 // The smallest gap between the clip body at sample i (a segment between its ends, thickened by
 // the body's half diagonal) and the wire beyond the grip; only wire far enough along not to be
-// where the body holds it or leaves it counts. Stops below `enough`.
+// where the body holds it or leaves it counts.
 double body_clearance(const WireSamples& w, int i, int reach, double grip, const ClipShape& clip,
                       const JigOptions& o) {
   const int n = static_cast<int>(w.p.size());
@@ -875,7 +876,8 @@ std::vector<int> choose_supports(const WireSamples& w, const Vec3& up, double pl
     jig.notes.push_back(
         "the wire could not be supported every " + format_fixed(jig.span_limit_mm, 0) +
         " mm: the longest unsupported stretch is " + format_fixed(jig.largest_span_mm, 0) +
-        " mm (there the wire is steep, tightly bent or crowded)");
+        " mm (there the wire bends too tightly for a clip, or other parts of it leave no room "
+        "for a post and clip)");
   return best;
 }
 

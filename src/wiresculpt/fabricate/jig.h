@@ -36,7 +36,7 @@ struct JigOptions {
   double clearance_mm = 0.2;        // groove diameter = wire_mm + this, >= 0
   double span_mm = 0.0;             // longest unsupported stretch; 0: default_span_mm()
   double bed_mm = 220.0;            // the printer's square bed side, > 0
-  double post_clearance_mm = 2.0;   // posts and clips keep this far from the wire's surface
+  double post_clearance_mm = 2.0;   // posts, arms and clips keep this far from the wire's surface
   double plate_thickness_mm = 3.0;  // the base plate
   int segments = 16;                // around posts and grooves, >= 6
 
@@ -66,7 +66,8 @@ struct JigSupport {
   double arm_mm = 0.0;              // side: the arm's length from the post's axis to the clip
   double post_height_mm = 0.0;
   double post_radius_base_mm = 0.0, post_radius_top_mm = 0.0;
-  double clearance_mm = 0.0;  // the smallest gap between this post or clip and the wire elsewhere
+  // The smallest gap between this post, arm or clip and the wire elsewhere (a side post: anywhere).
+  double clearance_mm = 0.0;
 };
 
 // One printable part of a jig split to fit the bed (docs/method.md §10): a tile of the base plate
@@ -102,7 +103,7 @@ struct Jig {
 // The jig for a closed wire in mm standing with `up` pointing up. When no place on the wire can
 // take a clip the jig is empty (no supports, parts 0) and a note says why. Progress stage "jig".
 // When the plate is larger than bed_mm it is cut into tiles (planes between the posts' feet, never
-// through a post or clip) that fit the bed with everything standing on them, as `pieces`.
+// through a post, arm or clip) that fit the bed with everything standing on them, as `pieces`.
 // Throws OptionError for bad options, SolverError when a boolean fails or the plate cannot be cut.
 Jig make_jig(const ClosedBSpline& wire_mm, const Vec3& up, const JigOptions& options,
              const Progress& progress = {});
