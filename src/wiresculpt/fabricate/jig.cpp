@@ -345,8 +345,11 @@ Candidate evaluate_side(const WireSamples& w, int i, const Vec3& up, double plat
   const int reach = static_cast<int>(std::ceil((side_grip(clip, o) + kCutterOver) / kSampleMm));
   Candidate best;
   double best_key = -INFINITY;
+  Rejections each;  // over the directions; the place counts once, for its likeliest reason
+  bool fits = false;
   for (const Vec3& a : arm_directions(w.tangent[i], up)) {
-    if (!clip_fits(w, i, reach, a, 0.7, clip, why)) continue;
+    if (!clip_fits(w, i, reach, a, 0.7, clip, each)) continue;
+    fits = true;
     for (double arm = arm_half + 1.0; arm <= arm_half + 1.0 + kMaxArm; arm += 1.0) {
       Candidate c = side_at(w, i, up, a, arm, plate_top, clip, o);
       if (!c.ok) continue;
@@ -355,7 +358,7 @@ Candidate evaluate_side(const WireSamples& w, int i, const Vec3& up, double plat
       break;
     }
   }
-  if (!best.ok) ++why.crowded;
+  if (!best.ok) ++(fits ? why.crowded : each.bent > 0 ? why.bent : why.steep);
   return best;
 }
 
