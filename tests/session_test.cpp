@@ -10,7 +10,9 @@
 
 #include "support/models.h"
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/mesh/io.h"
 #include "wiresculpt/pipeline/documents.h"
+#include "wiresculpt/pipeline/model.h"
 
 namespace ws {
 namespace {
@@ -93,6 +95,24 @@ TEST(Session, BadOptionsAreRefusedByKeyAndChangeNothing) {
     }
     EXPECT_EQ(to_json(s.params()), before) << bad.dump();
   }
+}
+
+// The session runs on the working mesh only: nothing of the input's size stays in memory once it
+// is made, but the input's size is still reported.
+TEST(Session, KeepsOnlyTheWorkingMeshOfTheModel) {
+  const Session& s = spot_session();
+  const Model& m = s.model();
+  EXPECT_EQ(m.input.mesh.num_vertices(), 0);
+  EXPECT_EQ(m.repaired.mesh.num_vertices(), 0);
+  EXPECT_TRUE(m.repaired.input_to_repaired.empty());
+  const ReadResult read = read_mesh(test::bundled_spot());
+  EXPECT_EQ(m.num_input_vertices(), read.mesh.num_vertices());
+  EXPECT_EQ(m.input_triangles, read.mesh.num_faces());
+  EXPECT_GT(m.working.mesh.num_vertices(), 0);
+  // A command that keeps them (the default) has them.
+  const Model kept = load_model(test::bundled_spot());
+  EXPECT_EQ(kept.input.mesh.num_vertices(), read.mesh.num_vertices());
+  EXPECT_GT(kept.repaired.mesh.num_vertices(), 0);
 }
 
 TEST(Session, UpdateReRunsOnlyTheStaleStagesAndMatchesAFreshRun) {

@@ -27,6 +27,8 @@ namespace {
 // Repair, working mesh and the input -> working map of a model whose input is read.
 void build_model(Model& model, const ModelOptions& options, const Progress& progress) {
   const std::string name = model.file.string();
+  model.input_vertices = model.input.mesh.num_vertices();
+  model.input_triangles = model.input.mesh.num_faces();
   progress.report("repair", 0.0);
   model.repaired = repair_mesh(model.input.mesh, name, options.repair, progress);
   progress.report("repair", 1.0);
@@ -59,6 +61,11 @@ void build_model(Model& model, const ModelOptions& options, const Progress& prog
     progress.report("transfer", 1.0);
   } else {
     model.input_on_working.clear();  // not mapped: transfer_to_input refuses
+  }
+  if (!options.keep_input_meshes) {
+    model.input.mesh = TriMesh();
+    model.repaired.mesh = TriMesh();
+    model.repaired.input_to_repaired = {};
   }
 }
 

@@ -22,19 +22,25 @@ struct ModelOptions {
   // Locate every input vertex on the working mesh (Model::input_on_working, needed by
   // transfer_to_input). Commands that never map values back to the input's vertices skip it.
   bool map_input_vertices = true;
+  // Keep the input and repaired meshes once the working mesh is made (Model::input.mesh,
+  // Model::repaired.mesh). A session that needs only the working mesh lets them go, so that
+  // nothing of the input's size stays in memory (the counts stay).
+  bool keep_input_meshes = true;
 };
 
 struct Model {
   std::filesystem::path file;
-  ReadResult input;       // as read
-  RepairResult repaired;  // repaired, with the input -> repaired vertex map
+  ReadResult input;       // as read (its mesh empty when loaded without keep_input_meshes)
+  RepairResult repaired;  // repaired, with the input -> repaired vertex map (likewise)
   WorkingMesh working;    // what the method runs on
   // #V_input: where each input vertex lies on the working mesh (face + barycentric), or nullopt
   // where repair removed it. Without remeshing these are the repaired vertices themselves. Empty
   // when the model was remeshed and loaded without map_input_vertices.
   std::vector<std::optional<SurfacePoint>> input_on_working;
 
-  int num_input_vertices() const { return input.mesh.num_vertices(); }
+  int input_vertices = 0, input_triangles = 0;  // the input's size, kept or not
+
+  int num_input_vertices() const { return input_vertices; }
 };
 
 // Reads, repairs and builds the working mesh. Throws InputError for unusable input, OptionError

@@ -112,7 +112,7 @@ nlohmann::json model_summary(const Session& s) {
   const BoundingBox box = bounding_box(m.working.mesh.V);
   return {{"file", s.model_file().string()},
           {"vertices", m.num_input_vertices()},
-          {"triangles", m.input.mesh.num_faces()},
+          {"triangles", m.input_triangles},
           {"working_vertices", m.working.mesh.num_vertices()},
           {"working_triangles", m.working.mesh.num_faces()},
           {"mean_edge_length", m.working.mean_edge_length},

@@ -137,6 +137,7 @@ namespace {
 void run_model(Session::State& s, const Progress& progress) {
   ModelOptions mo = s.params.model;
   mo.map_input_vertices = false;
+  mo.keep_input_meshes = false;  // the session runs on the working mesh only
   auto model =
       std::make_shared<Model>(s.in_memory ? load_model(*s.in_memory, s.file.string(), mo, progress)
                                           : load_model(s.file, mo, progress));
@@ -535,7 +536,7 @@ void Session::save(const std::filesystem::path& dir, const Progress& progress) c
   GenerateRecord r;
   r.model_file = s.file;
   r.input_vertices = m.num_input_vertices();
-  r.input_triangles = m.input.mesh.num_faces();
+  r.input_triangles = m.input_triangles;
   r.working = &m.working.mesh;
   r.mean_edge_length = m.working.mean_edge_length;
   r.views = resolved_views();
