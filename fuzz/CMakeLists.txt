@@ -12,7 +12,7 @@ add_library(ws_io_fuzz STATIC ${WS_IO_SOURCES} ${WS_SRC}/mesh/tri_mesh.cpp
 target_include_directories(ws_io_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(ws_io_fuzz PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
 target_link_libraries(ws_io_fuzz PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
+  PRIVATE TinyGLTF::TinyGLTF)
 
 file(GLOB WS_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
 foreach(src ${WS_FUZZ_SOURCES})
