@@ -271,6 +271,98 @@ TEST(Jig, SideClipsHoldASteepLoop) {
   std::filesystem::remove_all(stl.parent_path());
 }
 
+// A flat loop with a narrow hairpin (legs 5 mm apart, its tip bent to a radius of about 2.5 mm)
+// lying on the plate: along the legs each strand crowds the other, so only the tip, bent much
+// tighter than a swept clip body can follow, can hold that stretch, and without a clip there the
+// stretch would be longer than the span. The clip at the tip (a chain of blocks along the bend)
+// keeps every stretch within the span, and its groove follows the bend: the centre line stays
+// in the groove with the clearance (check_jig), closely sampled around the tip.
+ClosedBSpline hairpin_loop() {
+  // The outline: from the hairpin's root up the right side, round the square, back to the root,
+  // out along one leg, round the tip and back along the other.
+  std::vector<Vec2> corners{{20.0, -2.5}, {20.0, -30.0}, {-30.0, -30.0}, {-30.0, 30.0},
+                            {20.0, 30.0}, {20.0, 2.5},   {45.0, 2.5}};
+  std::vector<Vec2> pts;
+  auto line = [&](const Vec2& a, const Vec2& b) {
+    const int n = static_cast<int>(std::ceil((b - a).norm() / 0.5));
+    for (int k = 0; k < n; ++k) pts.push_back(a + (b - a) * (static_cast<double>(k) / n));
+  };
+  for (size_t k = 0; k + 1 < corners.size(); ++k) line(corners[k], corners[k + 1]);
+  for (int k = 0; k < 16; ++k) {  // the tip: a half circle of radius 2.5 about (45, 0)
+    const double a = M_PI / 2.0 - M_PI * k / 16.0;
+    pts.emplace_back(45.0 + 2.5 * std::cos(a), 2.5 * std::sin(a));
+  }
+  line({45.0, -2.5}, {20.0, -2.5});
+  // Rounded corners: each point the mean of its neighbours within 2 mm.
+  const int n = static_cast<int>(pts.size());
+  Eigen::MatrixX3d P(n, 3);
+  for (int i = 0; i < n; ++i) {
+    Vec2 sum = Vec2::Zero();
+    for (int k = -4; k <= 4; ++k) sum += pts[((i + k) % n + n) % n];
+    // A little out of the plane (a wire lying exactly flat makes every clip's top coplanar).
+    P.row(i) << sum.x() / 9.0, sum.y() / 9.0, 0.02 * sum.x() / 9.0 + 0.01 * sum.y() / 9.0;
+  }
+  return make_closed_bspline(P);
+}
+
+TEST(Jig, AClipHoldsATightBendWhereNothingElseCan) {
+  const ClosedBSpline wire = hairpin_loop();
+  const double L = wire.length();
+  // The tip: the tightest bend of the hairpin, well under what a swept body follows (4.3 mm).
+  double tip_arc = 0.0, tip_radius = INFINITY;
+  for (double s = 0.0; s < L; s += 0.1) {
+    const Vec3 p = wire.evaluate(wire.parameter_at_length(s));
+    const double r = 1.0 / wire.curvature(wire.parameter_at_length(s));
+    if (p.x() > 40.0 && r < tip_radius) tip_radius = r, tip_arc = s;
+  }
+  ASSERT_LT(tip_radius, 3.0);
+  ASSERT_GT(tip_radius, 1.5);
+  JigOptions o;
+  const Jig jig = make_jig(wire, Vec3::UnitZ(), o);
+  ASSERT_FALSE(jig.supports.empty());
+  EXPECT_LE(jig.largest_span_mm, o.span()) << jig.supports.size() << " supports";
+  EXPECT_TRUE(jig.notes.empty()) << jig.notes.front();
+  std::vector<Grip> grips;
+  std::vector<double> arcs;
+  const JigSupport* at_tip = nullptr;
+  for (const JigSupport& s : jig.supports) {
+    grips.push_back({s.grip_from_mm, s.grip_to_mm});
+    arcs.push_back(s.arc_mm);
+    EXPECT_GE(s.clearance_mm, o.post_clearance_mm);
+    EXPECT_GT(s.post_radius_base_mm, s.post_radius_top_mm);
+    if (in_stretch(tip_arc, s.grip_from_mm, s.grip_to_mm, 0.0, L)) at_tip = &s;
+  }
+  ASSERT_NE(at_tip, nullptr) << "no clip holds the hairpin's tip";
+  // Nothing else holds the legs: the supports either side of the tip's are more than the span
+  // apart.
+  {
+    std::vector<double> others;
+    for (double a : arcs)
+      if (a != at_tip->arc_mm) others.push_back(a);
+    double largest = 0.0;
+    for (size_t k = 0; k < others.size(); ++k)
+      largest = std::max(largest, std::fmod(others[(k + 1) % others.size()] - others[k] + L, L));
+    EXPECT_GT(largest, o.span());
+  }
+  check_jig(jig.solid, wire, grips, arcs, o.wire_mm, o.clearance_mm, o.span(), o.post_clearance_mm);
+  // Around the tip, every 0.1 mm of the grip: the centre line on the groove's axis.
+  const ClosestPointQuery query(jig.solid);
+  const double r_groove = 0.5 * (o.wire_mm + o.clearance_mm);
+  double grip = std::fmod(at_tip->grip_to_mm - at_tip->grip_from_mm + L, L);
+  for (double d = 0.5; d <= grip - 0.5; d += 0.1) {
+    const Vec3 p = wire.evaluate(wire.parameter_at_length(std::fmod(at_tip->grip_from_mm + d, L)));
+    const double dist = (position(jig.solid, query.closest(p)) - p).norm();
+    EXPECT_NEAR(dist, r_groove, 0.5 * o.clearance_mm + 0.02) << d << " mm into the tip's grip";
+  }
+  // Written as STL and read back, still one valid solid.
+  const std::filesystem::path stl = test::temp_dir("jig_hairpin") / "jig.stl";
+  write_stl(stl, jig.solid);
+  const SolidCheck back = check_solid(weld(read_mesh(stl).mesh));
+  EXPECT_TRUE(back.valid()) << back.problem();
+  EXPECT_EQ(back.components, 1);
+  std::filesystem::remove_all(stl.parent_path());
+}
+
 // A plate larger than the bed is cut into labelled parts: each fits the bed and is one closed,
 // manifold solid (also read back from STL), the parts do not overlap, lie within the whole, and
 // together are the whole less the cuts' and keys' clearance and the engraved labels.

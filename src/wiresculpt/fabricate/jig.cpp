@@ -56,6 +56,7 @@ constexpr double kSharpest = 0.5;    // the tightest bend radius a clip holds
 // The sizes of a clip for this wire.
 struct ClipShape {
   double r_wire, r_groove, wall, half_width, bottom, top;
+  bool segmenting = true;  // clips at tight bends allowed (clip_fits)
   explicit ClipShape(const JigOptions& o)
       : r_wire(0.5 * o.wire_mm),
         r_groove(0.5 * (o.wire_mm + o.clearance_mm)),
@@ -179,11 +180,11 @@ std::vector<Box3> body_blocks(const ClosedBSpline& wire, double arc, double grip
         reach = std::max(reach, q.dot(o2.normalized()));
       ext[e] = reach * (turn_ext[j] - 0.05) + 0.05;
     }
-    // Neighbours a little unlike in size, so that their faces are never nearly coplanar.
+    // Neighbours a little unlike in size, so that no two faces are coplanar (or nearly).
     const double grow = k % 2 ? 0.04 : 0.0;
     const Vec3 from = p[k] - ext[0] * b.axes[2], to = p[k + 1] + ext[1] * b.axes[2];
-    b.centre = 0.5 * (from + to) + 0.5 * (clip.bottom - grow + clip.top) * b.axes[1];
-    b.half = Vec3(clip.half_width + grow, 0.5 * (clip.top - clip.bottom + grow),
+    b.centre = 0.5 * (from + to) + 0.5 * (clip.bottom + clip.top) * b.axes[1];
+    b.half = Vec3(clip.half_width + grow, 0.5 * (clip.top - clip.bottom) + grow,
                   0.5 * (to - from).norm());
     blocks.push_back(b);
   }
@@ -244,6 +245,7 @@ bool clip_fits(const WireSamples& w, int i, int reach, double grip, const Vec3& 
     segmented = segmented || w.kappa[j] * (clip.half_width + 0.5) > 0.6;
   }
   if (!segmented) return true;
+  if (!clip.segmenting) return ++why.bent, false;
   const double tightest =
       tightest_radius(w, w.s[i] - grip - kCutterOver, w.s[i] + grip + 1.13 * kCutterOver);
   if (tightest < kSharpest) return ++why.bent, false;
@@ -655,6 +657,7 @@ void clip_meshes(const ClosedBSpline& wire, const JigSupport& s, double grip, co
   if (!blocks.empty()) {
     std::vector<TriMesh> meshes;
     for (const Box3& b : blocks) meshes.push_back(box(b.centre, b.axes, b.half));
+    // The blocks meet at slight angles: their union has slivers that rounding would fold.
     body = solid_union(meshes);
   } else {
     std::vector<Vec3> path, side, open;
@@ -1036,6 +1039,7 @@ std::vector<TriMesh> held_parts(const ClosedBSpline& wire, const std::vector<Can
   Vec3 e1, e2;
   perpendiculars(up, e1, e2);
   std::vector<TriMesh> parts;
+  std::vector<double> dropped;  // arc lengths of clips left out
   double lo1 = INFINITY, hi1 = -INFINITY, lo2 = INFINITY, hi2 = -INFINITY;
   for (size_t k = 0; k < best.size(); ++k) {
     const Candidate& c = cand[best[k]];
@@ -1047,11 +1051,34 @@ std::vector<TriMesh> held_parts(const ClosedBSpline& wire, const std::vector<Can
                                         s.post_radius_top_mm, o.segments),
                                 body};
     for (const Box3& b : c.arm) holder.push_back(box(b.centre, b.axes, b.half));
-    parts.push_back(solid_difference(solid_union(holder), cutter));
+    TriMesh held = solid_union(holder);
+    // A segmented body's blocks meet at slight angles; where their union does not come out a
+    // valid solid the clip is left out (the corefinement must not be given a broken mesh).
+    if (c.segmented &&
+        !(check_solid(body).valid() && check_solid(held).valid() && check_solid(cutter).valid())) {
+      jig.supports.pop_back();
+      dropped.push_back(s.arc_mm);
+      continue;
+    }
+    parts.push_back(solid_difference(held, cutter));
     const double r = s.post_radius_base_mm + 3.0;
     lo1 = std::min(lo1, s.base_mm.dot(e1) - r), hi1 = std::max(hi1, s.base_mm.dot(e1) + r);
     lo2 = std::min(lo2, s.base_mm.dot(e2) - r), hi2 = std::max(hi2, s.base_mm.dot(e2) + r);
     progress.report("jig", 0.8 * (k + 1) / best.size());
+  }
+  if (!dropped.empty()) {
+    const double L = wire.length();
+    double largest = jig.supports.empty() ? L : 0.0;
+    for (size_t k = 0; k < jig.supports.size(); ++k) {
+      double d = jig.supports[(k + 1) % jig.supports.size()].arc_mm - jig.supports[k].arc_mm;
+      if (d <= 0.0) d += L;
+      largest = std::max(largest, d);
+    }
+    jig.largest_span_mm = largest;
+    jig.notes.push_back(std::to_string(dropped.size()) +
+                        " clip(s) at tight bends could not be made as a valid solid and are left "
+                        "out: the longest unsupported stretch is " +
+                        format_fixed(largest, 0) + " mm");
   }
   const Vec3 axes[3] = {e1, e2, up};
   const Vec3 centre = 0.5 * (lo1 + hi1) * e1 + 0.5 * (lo2 + hi2) * e2 +
@@ -1097,13 +1124,13 @@ void split_for_bed(Jig& jig, const std::vector<TriMesh>& parts, const Rect& plat
 
 }  // namespace
 
-Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
-             const Progress& progress) {
-  o.validate();
-  wire.validate();
-  progress.report("jig", 0.0);
-  const ClipShape clip(o);
-  const WireSamples w = sample_wire(wire);
+namespace {
+
+// The jig with clips at tight bends (segmented) allowed or not.
+Jig make_jig_with(const ClosedBSpline& wire, const WireSamples& w, const Vec3& up_in,
+                  const JigOptions& o, bool segmenting, const Progress& progress) {
+  ClipShape clip(o);
+  clip.segmenting = segmenting;
   Jig jig;
   jig.up = up_in.normalized();
   jig.span_limit_mm = o.span();
@@ -1130,6 +1157,26 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
   if (!check.valid()) throw SolverError("jig: the solid came out " + check.problem());
   jig.volume_mm3 = check.volume;
   jig.box = bounding_box(jig.solid.V);
+  return jig;
+}
+
+}  // namespace
+
+Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
+             const Progress& progress) {
+  o.validate();
+  wire.validate();
+  progress.report("jig", 0.0);
+  const WireSamples w = sample_wire(wire);
+  Jig jig;
+  try {
+    jig = make_jig_with(wire, w, up_in, o, true, progress);
+  } catch (const SolverError&) {
+    // Clips at tight bends are chains of blocks meeting at slight angles; where their booleans do
+    // not come out a valid solid, the jig without them (docs/method.md §10).
+    jig = make_jig_with(wire, w, up_in, o, false, progress);
+    jig.notes.push_back("clips at tight bends could not be made as a valid solid and are left out");
+  }
   progress.report("jig", 1.0);
   return jig;
 }
