@@ -47,16 +47,10 @@ constexpr double kMaxSlope = 0.8;    // |tangent · up| at a clip: 53° from hor
 constexpr double kPostInClip = 0.6;  // how far a post reaches into its clip body
 constexpr double kCutterOver = 1.5;  // the groove cutter runs past the body at each end
 constexpr double kMaxArm = 15.0;     // a side clip's arm: at most this longer than the shortest
-constexpr double kFoldMargin = 0.3;  // a groove's radius keeps this inside a bend's radius
-constexpr double kRingStep = 0.25;   // where the bends a clip follows are looked at
-constexpr double kBlockStep = 1.0;   // a segmented clip body's blocks, along the wire
-constexpr double kCutStep = 0.5;     // a kinked clip's groove pieces, along the wire
-constexpr double kSharpest = 0.5;    // the tightest bend radius a clip holds
 
 // The sizes of a clip for this wire.
 struct ClipShape {
   double r_wire, r_groove, wall, half_width, bottom, top;
-  bool segmenting = true;  // clips at tight bends allowed (clip_fits)
   explicit ClipShape(const JigOptions& o)
       : r_wire(0.5 * o.wire_mm),
         r_groove(0.5 * (o.wire_mm + o.clearance_mm)),
@@ -69,16 +63,13 @@ struct ClipShape {
 
 // Wire samples every kSampleMm: parameter, position, unit tangent, curvature, arc length.
 struct WireSamples {
-  const ClosedBSpline* curve = nullptr;
   std::vector<double> t, s, kappa;
-  std::vector<double> fine_kappa;  // curvature every kRingStep-ish (length / fine_kappa.size())
   std::vector<Vec3> p, tangent;
   double length = 0.0;
 };
 
 WireSamples sample_wire(const ClosedBSpline& w) {
   WireSamples ws;
-  ws.curve = &w;
   ws.length = w.length();
   const int n = std::max(16, static_cast<int>(std::ceil(ws.length / kSampleMm)));
   const Eigen::VectorXd t = w.parameters_by_arc_length(n);
@@ -89,9 +80,6 @@ WireSamples sample_wire(const ClosedBSpline& w) {
     ws.tangent.push_back(w.derivative(t[i], 1).normalized());
     ws.kappa.push_back(w.curvature(t[i]));
   }
-  const int fine = std::max(64, static_cast<int>(std::ceil(ws.length / kRingStep)));
-  const Eigen::VectorXd tf = w.parameters_by_arc_length(fine);
-  for (int i = 0; i < fine; ++i) ws.fine_kappa.push_back(w.curvature(tf[i]));
   return ws;
 }
 
@@ -133,73 +121,12 @@ struct Box3 {
   }
 };
 
-// Points every `step` mm of wire over [from, to] and how far a straight piece between two of
-// them must run past each joint so that, with `corner` its farthest reach from its axis, it
-// covers its neighbour's corners on the outside of the turn.
-void chain(const ClosedBSpline& wire, double from, double to, double step, double corner,
-           std::vector<Vec3>& p, std::vector<double>& ext) {
-  const int n = std::max(2, static_cast<int>(std::ceil((to - from) / step)) + 1);
-  p.clear();
-  for (int k = 0; k < n; ++k)
-    p.push_back(wire.evaluate(wire.parameter_at_length(from + (to - from) * k / (n - 1))));
-  ext.assign(p.size(), 0.0);
-  for (int k = 1; k + 1 < n; ++k) {
-    const double turn = std::acos(
-        std::clamp((p[k] - p[k - 1]).normalized().dot((p[k + 1] - p[k]).normalized()), -1.0, 1.0));
-    ext[k] = corner * std::tan(0.5 * std::min(turn, 1.2)) + 0.05;
-  }
-}
-
-// A segmented clip body (docs/method.md §10): over ±grip of wire around arc length `arc`, one
-// block per chord kBlockStep long, the clip's section around it and running past each joint far
-// enough to close the outside of the turn there: as far as the section reaches on that side
-// (so a turn away from the mouth does not roof it over).
-std::vector<Box3> body_blocks(const ClosedBSpline& wire, double arc, double grip,
-                              const Vec3& toward, const ClipShape& clip) {
-  std::vector<Vec3> p;
-  std::vector<double> turn_ext;
-  chain(wire, arc - grip, arc + grip, kBlockStep, 1.0, p, turn_ext);  // tan(turn / 2) + 0.05
-  std::vector<Box3> blocks;
-  for (size_t k = 0; k + 1 < p.size(); ++k) {
-    Box3 b;
-    b.axes[2] = (p[k + 1] - p[k]).normalized();
-    b.axes[1] = open_direction(b.axes[2], toward);
-    b.axes[0] = b.axes[1].cross(b.axes[2]);
-    // At joints k and k+1: the outside of the turn, and the section's reach towards it.
-    double ext[2] = {0.0, 0.0};
-    for (int e = 0; e < 2; ++e) {
-      const size_t j = k + e;
-      if (j == 0 || j + 1 >= p.size()) continue;
-      const Vec3 outside = ((p[j] - p[j - 1]).normalized() - (p[j + 1] - p[j]).normalized());
-      if (outside.norm() < 1e-9) continue;
-      const Vec2 o2(outside.dot(b.axes[0]), outside.dot(b.axes[1]));
-      const double hw = clip.half_width;
-      double reach = 0.0;
-      for (const Vec2& q :
-           {Vec2(-hw, clip.bottom), Vec2(hw, clip.bottom), Vec2(hw, clip.top), Vec2(-hw, clip.top)})
-        reach = std::max(reach, q.dot(o2.normalized()));
-      ext[e] = reach * (turn_ext[j] - 0.05) + 0.05;
-    }
-    // Neighbours a little unlike in size, so that no two faces are coplanar (or nearly).
-    const double grow = k % 2 ? 0.04 : 0.0;
-    const Vec3 from = p[k] - ext[0] * b.axes[2], to = p[k + 1] + ext[1] * b.axes[2];
-    b.centre = 0.5 * (from + to) + 0.5 * (clip.bottom + clip.top) * b.axes[1];
-    b.half = Vec3(clip.half_width + grow, 0.5 * (clip.top - clip.bottom) + grow,
-                  0.5 * (to - from).norm());
-    blocks.push_back(b);
-  }
-  return blocks;
-}
-
 // One support at sample i, with its post and grip, if the wire there can take a clip; the
 // smallest clearance to the rest of the wire is in clearance_mm.
 struct Candidate {
   bool ok = false;
   JigSupport support;
   double grip = 0.0;           // half length of the clip body along the wire
-  bool segmented = false;      // a tight bend: the body is a chain of blocks (clip_fits)
-  std::vector<Box3> blocks;    // segmented: those blocks
-  bool kinked = false;         // tighter still: the groove is a chain of straight pieces too
   Vec3 toward = Vec3::Zero();  // the clip's open direction before it is made ⟂ the wire
   std::vector<Box3> arm;       // side clips: the arm and its brace
 };
@@ -213,80 +140,34 @@ struct Rejections {
 double post_radius_top(double height, double cap) { return std::min(cap, 1.2 + 0.01 * height); }
 double post_radius_base(double height, double r_top) { return r_top + 0.3 + 0.015 * height; }
 
-// The smallest radius of curvature of the wire over [from, to] (arc length, may run past either
-// end of the closed wire), looked at every kRingStep.
-double tightest_radius(const WireSamples& w, double from, double to) {
-  const int m = static_cast<int>(w.fine_kappa.size());
-  const double step = w.length / m;
-  double kappa = 0.0;
-  for (int k = static_cast<int>(std::floor(from / step));
-       k <= static_cast<int>(std::ceil(to / step)); ++k)
-    kappa = std::max(kappa, w.fine_kappa[((k % m) + m) % m]);
-  return 1.0 / std::max(1e-12, kappa);
-}
-
-// Within `reach` samples of i the clip follows the wire, and |tangent · toward| is at most
-// max_dot (an under clip: the wire not too steep; a side clip: the arm not along the wire, so the
-// clip's frame does not turn over). Where the wire bends more tightly than a swept body can
-// follow (radius under 2.5 body widths: its inside would fold over itself), `segmented`: the body
-// is a chain of short straight blocks along the wire instead (docs/method.md §10); where it bends
-// more tightly than the swept groove can follow (radius under the groove's plus kFoldMargin),
-// `kinked`: the groove is a chain of short straight pieces too. Sharper than kSharpest: no clip.
-bool clip_fits(const WireSamples& w, int i, int reach, double grip, const Vec3& toward,
-               double max_dot, const ClipShape& clip, Rejections& why, bool& segmented,
-               bool& kinked) {
+// Within `reach` samples of i the clip follows the wire: bends gentle enough for its body, and
+// |tangent · toward| at most max_dot (an under clip: the wire not too steep; a side clip: the arm
+// not along the wire, so the clip's frame does not turn over).
+bool clip_fits(const WireSamples& w, int i, int reach, const Vec3& toward, double max_dot,
+               const ClipShape& clip, Rejections& why) {
   const int n = static_cast<int>(w.p.size());
-  const double r_cut = clip.r_groove / std::cos(std::numbers::pi / 6.0);  // the cutter's corners
-  segmented = kinked = false;
   for (int k = -reach; k <= reach; ++k) {
     const int j = ((i + k) % n + n) % n;
     if (std::abs(w.tangent[j].dot(toward)) > max_dot) return ++why.steep, false;
-    if (w.kappa[j] * kSharpest > 1.0) return ++why.bent, false;
-    segmented = segmented || w.kappa[j] * (clip.half_width + 0.5) > 0.6;
+    if (w.kappa[j] * (clip.half_width + 0.5) > 0.6) return ++why.bent, false;
   }
-  if (!segmented) return true;
-  if (!clip.segmenting) return ++why.bent, false;
-  const double tightest =
-      tightest_radius(w, w.s[i] - grip - kCutterOver, w.s[i] + grip + 1.13 * kCutterOver);
-  if (tightest < kSharpest) return ++why.bent, false;
-  kinked = tightest < r_cut + kFoldMargin;
   return true;
 }
 
-// The smallest gap between the clip body at sample i (the wire's polyline over the clip's
-// reach, thickened by the body's half diagonal, by how far the wire strays from the polyline
-// between samples, so it follows a bend; a segmented body: its blocks) and the wire beyond the
-// grip; only wire far enough along not to be where the body holds it or leaves it counts.
-double body_clearance(const WireSamples& w, int i, int reach, double grip,
-                      const std::vector<Box3>& blocks, const ClipShape& clip, const JigOptions& o) {
+// The smallest gap between the clip body at sample i (a segment between its ends, thickened by
+// the body's half diagonal) and the wire beyond the grip; only wire far enough along not to be
+// where the body holds it or leaves it counts.
+double body_clearance(const WireSamples& w, int i, int reach, double grip, const ClipShape& clip,
+                      const JigOptions& o) {
   const int n = static_cast<int>(w.p.size());
+  const Vec3 grip_a = w.p[((i - reach) % n + n) % n], grip_b = w.p[(i + reach) % n];
   const double body_radius = std::sqrt(2.0) * clip.half_width;
-  if (!blocks.empty()) {  // segmented: the blocks themselves
-    double clearance = INFINITY;
-    for (int j = 0; j < n; ++j)
-      if (cyclic_gap(w.s[j], w.s[i], w.length) >
-          grip + kCutterOver + body_radius + clip.r_wire + o.post_clearance_mm + 1.0)
-        for (const Box3& b : blocks)
-          clearance = std::min(clearance, b.distance(w.p[j]) - clip.r_wire);
-    return clearance;
-  }
-  double sag = 0.0;
-  for (int k = -reach; k <= reach; ++k) sag = std::max(sag, w.kappa[((i + k) % n + n) % n]);
-  sag = 0.125 * sag * kSampleMm * kSampleMm + 0.01;
   double clearance = INFINITY;
   for (int j = 0; j < n; ++j)
     if (cyclic_gap(w.s[j], w.s[i], w.length) >
-        grip + kCutterOver + body_radius + clip.r_wire + o.post_clearance_mm + 1.0) {
-      // The polyline is within `reach` samples of wire from sample i.
-      if ((w.p[j] - w.p[i]).norm() - reach * kSampleMm - sag - body_radius - clip.r_wire >=
-          clearance)
-        continue;
-      double d = INFINITY;
-      for (int k = -reach; k < reach; ++k)
-        d = std::min(d, point_segment_distance(w.p[j], w.p[((i + k) % n + n) % n],
-                                               w.p[((i + k + 1) % n + n) % n]));
-      clearance = std::min(clearance, d - sag - body_radius - clip.r_wire);
-    }
+        grip + kCutterOver + body_radius + clip.r_wire + o.post_clearance_mm + 1.0)
+      clearance = std::min(
+          clearance, point_segment_distance(w.p[j], grip_a, grip_b) - body_radius - clip.r_wire);
   return clearance;
 }
 
@@ -319,8 +200,7 @@ Candidate evaluate_under(const WireSamples& w, int i, const Vec3& up, double pla
   const double r_base = post_radius_base(height, r_top);
   const double grip = r_top + clip.r_wire + o.post_clearance_mm + 0.5;
   const int reach = static_cast<int>(std::ceil((grip + kCutterOver) / kSampleMm));
-  if (!clip_fits(w, i, reach, grip, up, kMaxSlope + 0.1, clip, why, c.segmented, c.kinked))
-    return c;
+  if (!clip_fits(w, i, reach, up, kMaxSlope + 0.1, clip, why)) return c;
   const Vec3 post_top = p - top_depth * up;
   const Vec3 post_base = p - (p.dot(up) - plate_top) * up;
   const int n = static_cast<int>(w.p.size());
@@ -331,8 +211,7 @@ Candidate evaluate_under(const WireSamples& w, int i, const Vec3& up, double pla
     const double to_axis = point_segment_distance(w.p[j], post_top, post_base, &u);
     clearance = std::min(clearance, to_axis - (r_top + u * (r_base - r_top)) - clip.r_wire);
   }
-  if (c.segmented) c.blocks = body_blocks(*w.curve, w.s[i], grip, up, clip);
-  clearance = std::min(clearance, body_clearance(w, i, reach, grip, c.blocks, clip, o));
+  clearance = std::min(clearance, body_clearance(w, i, reach, grip, clip, o));
   if (clearance < o.post_clearance_mm) return ++why.crowded, c;
   c.grip = grip;
   c.toward = up;
@@ -380,10 +259,8 @@ Box3 arm_web(const WireSamples& w, int i, const Vec3& a, const Vec3& arm_end, do
 // its brace, and their smallest gap to the wire (the post to all of it, the arm and brace beyond
 // the grip, the body to the wire far along). Stops early once below post_clearance_mm.
 Candidate side_at(const WireSamples& w, int i, const Vec3& up, const Vec3& a, double arm,
-                  bool segmented, bool kinked, double plate_top, const ClipShape& clip,
-                  const JigOptions& o) {
+                  double plate_top, const ClipShape& clip, const JigOptions& o) {
   Candidate c;
-  c.segmented = segmented, c.kinked = kinked;
   const Vec3 p = w.p[i];
   const Vec3 mouth = open_direction(w.tangent[i], -a);
   const double arm_half = 0.85 * clip.half_width;
@@ -424,8 +301,7 @@ Candidate side_at(const WireSamples& w, int i, const Vec3& up, const Vec3& a, do
   }
   if (clearance < o.post_clearance_mm) return c;
   const int reach = static_cast<int>(std::ceil((c.grip + kCutterOver) / kSampleMm));
-  if (segmented) c.blocks = body_blocks(*w.curve, w.s[i], c.grip, -a, clip);
-  clearance = std::min(clearance, body_clearance(w, i, reach, c.grip, c.blocks, clip, o));
+  clearance = std::min(clearance, body_clearance(w, i, reach, c.grip, clip, o));
   if (clearance < o.post_clearance_mm) return c;
   c.toward = -a;
   c.support.kind = JigSupportKind::Side;
@@ -472,12 +348,10 @@ Candidate evaluate_side(const WireSamples& w, int i, const Vec3& up, double plat
   Rejections each;  // over the directions; the place counts once, for its likeliest reason
   bool fits = false;
   for (const Vec3& a : arm_directions(w.tangent[i], up)) {
-    bool segmented = false, kinked = false;
-    if (!clip_fits(w, i, reach, side_grip(clip, o), -a, 0.7, clip, each, segmented, kinked))
-      continue;
+    if (!clip_fits(w, i, reach, a, 0.7, clip, each)) continue;
     fits = true;
     for (double arm = arm_half + 1.0; arm <= arm_half + 1.0 + kMaxArm; arm += 1.0) {
-      Candidate c = side_at(w, i, up, a, arm, segmented, kinked, plate_top, clip, o);
+      Candidate c = side_at(w, i, up, a, arm, plate_top, clip, o);
       if (!c.ok) continue;
       const double key = std::min(c.support.clearance_mm, o.post_clearance_mm + 2.0) - 0.01 * arm;
       if (key > best_key) best_key = key, best = std::move(c);
@@ -631,13 +505,10 @@ TriMesh box(const Vec3& centre, const Vec3 axes[3], const Vec3& half) {
   return sweep(path, side, open, rect, Vec2::Zero());
 }
 
-// The clip at a support: its body (a rectangle swept along the wire; in a tight bend `blocks`,
-// a chain of straight blocks along the wire, so the inside of the bend fills instead of folding)
-// and its groove cutter (a circle of the groove radius swept a little further; `kinked`: a chain
-// of straight pieces).
+// The clip at a support: its body (a rectangle swept along the wire) and its groove cutter (a
+// circle of the groove radius swept a little further).
 void clip_meshes(const ClosedBSpline& wire, const JigSupport& s, double grip, const Vec3& toward,
-                 const std::vector<Box3>& blocks, bool kinked, const ClipShape& clip,
-                 const JigOptions& o, TriMesh& body, TriMesh& cutter) {
+                 const ClipShape& clip, const JigOptions& o, TriMesh& body, TriMesh& cutter) {
   auto along = [&](double from, double to, double step) {
     const int n = std::max(2, static_cast<int>(std::ceil((to - from) / step)) + 1);
     Eigen::VectorXd t(n);
@@ -654,12 +525,7 @@ void clip_meshes(const ClosedBSpline& wire, const JigSupport& s, double grip, co
       side.push_back(op.cross(tan));
     }
   };
-  if (!blocks.empty()) {
-    std::vector<TriMesh> meshes;
-    for (const Box3& b : blocks) meshes.push_back(box(b.centre, b.axes, b.half));
-    // The blocks meet at slight angles: their union has slivers that rounding would fold.
-    body = solid_union(meshes);
-  } else {
+  {
     std::vector<Vec3> path, side, open;
     frames(along(s.arc_mm - grip, s.arc_mm + grip, 0.5), path, side, open);
     const double hw = clip.half_width;
@@ -667,25 +533,14 @@ void clip_meshes(const ClosedBSpline& wire, const JigSupport& s, double grip, co
         {-hw, clip.bottom}, {hw, clip.bottom}, {hw, clip.top}, {-hw, clip.top}};
     body = sweep(path, side, open, rect, Vec2(0.0, 0.5 * (clip.bottom + clip.top)));
   }
-  // The polygon's flats at the groove radius, so the groove is at least that wide everywhere.
-  const double r = clip.r_groove / std::cos(std::numbers::pi / o.segments);
-  if (kinked) {  // a kink tighter than the groove: straight pieces of groove, chord by chord
-    std::vector<Vec3> p;
-    std::vector<double> ext;
-    chain(wire, s.arc_mm - grip - kCutterOver, s.arc_mm + grip + 1.13 * kCutterOver, kCutStep, r, p,
-          ext);
-    std::vector<TriMesh> pieces;
-    for (size_t k = 0; k + 1 < p.size(); ++k) {
-      const Vec3 d = (p[k + 1] - p[k]).normalized();
-      pieces.push_back(frustum(p[k] - ext[k] * d, p[k + 1] + ext[k + 1] * d, r, r, o.segments));
-    }
-    cutter = solid_union(pieces);
-  } else {
+  {
     std::vector<Vec3> path, side, open;
     // Rings spaced and placed unlike the body's, so that no cutter ring lies in a body ring's
     // plane (coplanar edges make slivers when the result is rounded to doubles).
     frames(along(s.arc_mm - grip - kCutterOver, s.arc_mm + grip + 1.13 * kCutterOver, 0.43), path,
            side, open);
+    // The polygon's flats at the groove radius, so the groove is at least that wide everywhere.
+    const double r = clip.r_groove / std::cos(std::numbers::pi / o.segments);
     std::vector<Vec2> circle;
     for (int k = 0; k < o.segments; ++k) {
       const double a = 2.0 * std::numbers::pi * (k + 0.5) / o.segments;
@@ -1039,46 +894,22 @@ std::vector<TriMesh> held_parts(const ClosedBSpline& wire, const std::vector<Can
   Vec3 e1, e2;
   perpendiculars(up, e1, e2);
   std::vector<TriMesh> parts;
-  std::vector<double> dropped;  // arc lengths of clips left out
   double lo1 = INFINITY, hi1 = -INFINITY, lo2 = INFINITY, hi2 = -INFINITY;
   for (size_t k = 0; k < best.size(); ++k) {
     const Candidate& c = cand[best[k]];
     jig.supports.push_back(c.support);
     const JigSupport& s = c.support;
     TriMesh body, cutter;
-    clip_meshes(wire, s, c.grip, c.toward, c.blocks, c.kinked, clip, o, body, cutter);
+    clip_meshes(wire, s, c.grip, c.toward, clip, o, body, cutter);
     std::vector<TriMesh> holder{frustum(s.base_mm - 1.0 * up, s.post_top_mm, s.post_radius_base_mm,
                                         s.post_radius_top_mm, o.segments),
                                 body};
     for (const Box3& b : c.arm) holder.push_back(box(b.centre, b.axes, b.half));
-    TriMesh held = solid_union(holder);
-    // A segmented body's blocks meet at slight angles; where their union does not come out a
-    // valid solid the clip is left out (the corefinement must not be given a broken mesh).
-    if (c.segmented &&
-        !(check_solid(body).valid() && check_solid(held).valid() && check_solid(cutter).valid())) {
-      jig.supports.pop_back();
-      dropped.push_back(s.arc_mm);
-      continue;
-    }
-    parts.push_back(solid_difference(held, cutter));
+    parts.push_back(solid_difference(solid_union(holder), cutter));
     const double r = s.post_radius_base_mm + 3.0;
     lo1 = std::min(lo1, s.base_mm.dot(e1) - r), hi1 = std::max(hi1, s.base_mm.dot(e1) + r);
     lo2 = std::min(lo2, s.base_mm.dot(e2) - r), hi2 = std::max(hi2, s.base_mm.dot(e2) + r);
     progress.report("jig", 0.8 * (k + 1) / best.size());
-  }
-  if (!dropped.empty()) {
-    const double L = wire.length();
-    double largest = jig.supports.empty() ? L : 0.0;
-    for (size_t k = 0; k < jig.supports.size(); ++k) {
-      double d = jig.supports[(k + 1) % jig.supports.size()].arc_mm - jig.supports[k].arc_mm;
-      if (d <= 0.0) d += L;
-      largest = std::max(largest, d);
-    }
-    jig.largest_span_mm = largest;
-    jig.notes.push_back(std::to_string(dropped.size()) +
-                        " clip(s) at tight bends could not be made as a valid solid and are left "
-                        "out: the longest unsupported stretch is " +
-                        format_fixed(largest, 0) + " mm");
   }
   const Vec3 axes[3] = {e1, e2, up};
   const Vec3 centre = 0.5 * (lo1 + hi1) * e1 + 0.5 * (lo2 + hi2) * e2 +
@@ -1124,13 +955,13 @@ void split_for_bed(Jig& jig, const std::vector<TriMesh>& parts, const Rect& plat
 
 }  // namespace
 
-namespace {
-
-// The jig with clips at tight bends (segmented) allowed or not.
-Jig make_jig_with(const ClosedBSpline& wire, const WireSamples& w, const Vec3& up_in,
-                  const JigOptions& o, bool segmenting, const Progress& progress) {
-  ClipShape clip(o);
-  clip.segmenting = segmenting;
+Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
+             const Progress& progress) {
+  o.validate();
+  wire.validate();
+  progress.report("jig", 0.0);
+  const ClipShape clip(o);
+  const WireSamples w = sample_wire(wire);
   Jig jig;
   jig.up = up_in.normalized();
   jig.span_limit_mm = o.span();
@@ -1157,26 +988,6 @@ Jig make_jig_with(const ClosedBSpline& wire, const WireSamples& w, const Vec3& u
   if (!check.valid()) throw SolverError("jig: the solid came out " + check.problem());
   jig.volume_mm3 = check.volume;
   jig.box = bounding_box(jig.solid.V);
-  return jig;
-}
-
-}  // namespace
-
-Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
-             const Progress& progress) {
-  o.validate();
-  wire.validate();
-  progress.report("jig", 0.0);
-  const WireSamples w = sample_wire(wire);
-  Jig jig;
-  try {
-    jig = make_jig_with(wire, w, up_in, o, true, progress);
-  } catch (const SolverError&) {
-    // Clips at tight bends are chains of blocks meeting at slight angles; where their booleans do
-    // not come out a valid solid, the jig without them (docs/method.md §10).
-    jig = make_jig_with(wire, w, up_in, o, false, progress);
-    jig.notes.push_back("clips at tight bends could not be made as a valid solid and are left out");
-  }
   progress.report("jig", 1.0);
   return jig;
 }
