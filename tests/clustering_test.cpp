@@ -19,22 +19,13 @@ std::set<std::array<double, 3>> vertex_set(const TriMesh& m) {
   return s;
 }
 
-void expect_same_topology(const TriMesh& in, const TriMesh& out) {
-  std::string why;
-  EXPECT_TRUE(test::is_oriented_manifold(out, &why)) << why;
-  const MeshTopology a = mesh_topology(in), b = mesh_topology(out);
-  EXPECT_EQ(b.components, a.components);
-  EXPECT_EQ(b.boundary_loops, a.boundary_loops);
-  EXPECT_EQ(b.genus, a.genus);
-}
-
 TEST(Clustering, DenseSphereBecomesAboutOneVertexPerCell) {
   const TriMesh sphere = test::octa_sphere(6);  // 16386 vertices, edges about 0.025
   const double cell = 0.1;
   const auto c = cluster_vertices(sphere, {cell, 60.0});
   ASSERT_TRUE(c.has_value());
   const TriMesh& out = c->mesh;
-  expect_same_topology(sphere, out);
+  test::expect_same_topology(sphere, out);
   EXPECT_GT(test::signed_volume(out), 0.0);  // orientation kept
   // At least about one vertex per cell the surface passes through (area / cell^2), and far
   // fewer than the input's (where a cluster would fold the surface its cells are halved).
@@ -53,14 +44,14 @@ TEST(Clustering, KeepsHandlesAndBoundaries) {
   const auto t = cluster_vertices(torus, {0.06, 60.0});
   ASSERT_TRUE(t.has_value());
   EXPECT_LT(t->mesh.num_vertices(), torus.num_vertices() / 2);
-  expect_same_topology(torus, t->mesh);
+  test::expect_same_topology(torus, t->mesh);
 
   // An open hemisphere: the rim's vertices are all kept where they are.
   const TriMesh cap = test::hemisphere(60, 160);
   const auto c = cluster_vertices(cap, {0.08, 60.0});
   ASSERT_TRUE(c.has_value());
   EXPECT_LT(c->mesh.num_vertices(), cap.num_vertices() / 3);
-  expect_same_topology(cap, c->mesh);
+  test::expect_same_topology(cap, c->mesh);
   const EdgeTopology topo(cap);
   const auto out = vertex_set(c->mesh);
   int rim = 0;
@@ -79,7 +70,7 @@ TEST(Clustering, KeepsCreasesSharp) {
   const TriMesh cube = test::rounded_box(40, 1.0, 1e-3);
   const auto c = cluster_vertices(cube, {0.2, 60.0});
   ASSERT_TRUE(c.has_value());
-  expect_same_topology(cube, c->mesh);
+  test::expect_same_topology(cube, c->mesh);
   EXPECT_LT(c->mesh.num_vertices(), cube.num_vertices() / 4);
   // Every vertex on a crease (two coordinates at +-1) is kept, and marked as on a feature.
   const auto out = vertex_set(c->mesh);
@@ -103,7 +94,7 @@ TEST(Clustering, DoesNotMergeTheTwoSidesOfAThinPart) {
   slab.V.col(2) *= 0.01;
   const auto c = cluster_vertices(slab, {0.1, 60.0});
   if (c) {
-    expect_same_topology(slab, c->mesh);
+    test::expect_same_topology(slab, c->mesh);
     EXPECT_NEAR(surface_area(c->mesh), surface_area(slab), 0.02 * surface_area(slab));
   }
 }

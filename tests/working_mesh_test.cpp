@@ -20,15 +20,6 @@
 namespace ws {
 namespace {
 
-void expect_closed_manifold_like(const TriMesh& in, const TriMesh& out) {
-  std::string why;
-  EXPECT_TRUE(test::is_oriented_manifold(out, &why)) << why;
-  const MeshTopology a = mesh_topology(in), b = mesh_topology(out);
-  EXPECT_EQ(b.components, a.components);
-  EXPECT_EQ(b.boundary_loops, a.boundary_loops);
-  EXPECT_EQ(b.genus, a.genus);
-}
-
 TEST(WorkingMesh, SphereRemeshesToTargetEdgeLength) {
   const TriMesh sphere = test::octa_sphere(5);  // 4098 vertices
   WorkingMeshOptions o;
@@ -40,7 +31,7 @@ TEST(WorkingMesh, SphereRemeshesToTargetEdgeLength) {
   EXPECT_NEAR(w.mean_edge_length, h, 0.2 * h);
   EXPECT_DOUBLE_EQ(w.mean_edge_length, mean_edge_length(w.mesh));
   EXPECT_NEAR(surface_area(w.mesh), surface_area(sphere), 0.01 * surface_area(sphere));
-  expect_closed_manifold_like(sphere, w.mesh);
+  test::expect_same_topology(sphere, w.mesh);
   EXPECT_EQ(mesh_topology(w.mesh).boundary_loops, 0);
   EXPECT_GT(test::signed_volume(w.mesh), 0.0);  // orientation kept
   // Vertices stay on the input surface (the sphere's chords lie within 1e-3 of radius 1).
@@ -75,7 +66,7 @@ TEST(WorkingMesh, CoarseCubeIsRefined) {
   const double h = std::sqrt(3.0) / 40.0;
   EXPECT_NEAR(w.mean_edge_length, h, 0.2 * h);
   EXPECT_NEAR(surface_area(w.mesh), 6.0, 0.01 * 6.0);
-  expect_closed_manifold_like(cube.mesh, w.mesh);
+  test::expect_same_topology(cube.mesh, w.mesh);
   EXPECT_GT(w.mesh.num_vertices(), 1000);
   // Every vertex lies on the cube's surface.
   for (int i = 0; i < w.mesh.num_vertices(); ++i) {
@@ -97,7 +88,7 @@ TEST(WorkingMesh, CoarseCubeIsRefined) {
   o.feature_angle = 180.0;
   const WorkingMesh smooth = make_working_mesh(cube.mesh, o);
   EXPECT_GT(chamfers(smooth.mesh), 0);
-  expect_closed_manifold_like(cube.mesh, smooth.mesh);
+  test::expect_same_topology(cube.mesh, smooth.mesh);
 }
 
 // Distance from p to the closed polyline through `loop`.
@@ -120,7 +111,7 @@ TEST(WorkingMesh, OpenHemisphereKeepsItsBoundary) {
   WorkingMeshOptions o;
   o.resolution = 50.0;
   const WorkingMesh w = make_working_mesh(hemi, o);
-  expect_closed_manifold_like(hemi, w.mesh);
+  test::expect_same_topology(hemi, w.mesh);
   EXPECT_EQ(mesh_topology(w.mesh).boundary_loops, 1);
   const double diag = bounding_box(hemi.V).diagonal();
   const double h = diag / 50.0;
@@ -142,7 +133,7 @@ TEST(WorkingMesh, StanfordBunnyOpenKeepsItsHoles) {
   WS_REQUIRE_SHARED_MODEL(path, "stanford_bunny_open_35947v.obj");
   const RepairResult r = repair_mesh(read_mesh(path).mesh, path.string());
   const WorkingMesh w = make_working_mesh(r.mesh);
-  expect_closed_manifold_like(r.mesh, w.mesh);
+  test::expect_same_topology(r.mesh, w.mesh);
   EXPECT_GT(mesh_topology(w.mesh).boundary_loops, 0);
   // The default resolution puts an ordinary scan in the 10k-40k range.
   EXPECT_GE(w.mesh.num_vertices(), 10000);
@@ -176,7 +167,7 @@ TEST(WorkingMesh, AutoResolutionFollowsTheInputsEdgesBetweenItsBounds) {
   // Not upsampled: about as many vertices as the input, far fewer than with the fixed default.
   EXPECT_LT(w.mesh.num_vertices(), 2 * medium.num_vertices());
   EXPECT_GT(make_working_mesh(medium, fixed).mesh.num_vertices(), 3 * w.mesh.num_vertices());
-  expect_closed_manifold_like(medium, w.mesh);
+  test::expect_same_topology(medium, w.mesh);
   // Very coarse input: no coarser than diag / 60. Dense input: the fixed resolution.
   const TriMesh coarse = test::octa_sphere(2), dense = test::octa_sphere(7);
   EXPECT_DOUBLE_EQ(working_edge_length(coarse, autom),
@@ -283,7 +274,7 @@ TEST(WorkingMesh, DenseInputIsThinnedFirstWithTheSameResult) {
   EXPECT_NEAR(thinned.mesh.num_vertices(), direct.mesh.num_vertices(),
               0.1 * direct.mesh.num_vertices());
   EXPECT_NEAR(surface_area(thinned.mesh), surface_area(sphere), 0.01 * surface_area(sphere));
-  expect_closed_manifold_like(sphere, thinned.mesh);
+  test::expect_same_topology(sphere, thinned.mesh);
   for (int i = 0; i < thinned.mesh.num_vertices(); ++i) {
     const double r = thinned.mesh.vertex(i).norm();
     ASSERT_GT(r, 0.998);
@@ -304,7 +295,7 @@ TEST(WorkingMesh, DenseCubeIsClusteredAndKeepsItsCreases) {
   progress.on_progress = [&](std::string_view stage, double) { stages.emplace_back(stage); };
   const WorkingMesh w = make_working_mesh(cube, o, progress);
   EXPECT_NE(std::find(stages.begin(), stages.end(), "simplify"), stages.end());
-  expect_closed_manifold_like(cube, w.mesh);
+  test::expect_same_topology(cube, w.mesh);
   EXPECT_NEAR(w.mean_edge_length, w.target_edge_length, 0.2 * w.target_edge_length);
   const Eigen::MatrixX3d n = face_normals(w.mesh);
   int chamfers = 0;

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "wiresculpt/mesh/tri_mesh.h"
 
 namespace ws::test {
@@ -74,6 +76,17 @@ inline int count_boundary_edges(const TriMesh& m) {
   int n = 0;
   for (int e = 0; e < topo.num_edges(); ++e) n += topo.is_boundary_edge(e) ? 1 : 0;
   return n;
+}
+
+// `out` is a consistently oriented manifold with the topology of `in` (components, boundary loops,
+// genus): what remeshing and thinning must keep.
+inline void expect_same_topology(const TriMesh& in, const TriMesh& out) {
+  std::string why;
+  EXPECT_TRUE(is_oriented_manifold(out, &why)) << why;
+  const MeshTopology a = mesh_topology(in), b = mesh_topology(out);
+  EXPECT_EQ(b.components, a.components);
+  EXPECT_EQ(b.boundary_loops, a.boundary_loops);
+  EXPECT_EQ(b.genus, a.genus);
 }
 
 }  // namespace ws::test
