@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -10,11 +12,13 @@
 #include "support/exact_geodesics.h"
 #include "support/models.h"
 #include "support/shapes.h"
+#include "wiresculpt/core/error.h"
 #include "wiresculpt/geometry/heat_geodesics.h"
 #include "wiresculpt/geometry/operators.h"
 #include "wiresculpt/mesh/io.h"
 #include "wiresculpt/mesh/shapes.h"
 #include "wiresculpt/pipeline/model.h"
+#include "wiresculpt/pipeline/params.h"
 
 namespace ws {
 namespace {
@@ -195,6 +199,86 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(std::pair{"cat_7949v.obj", 0.015}, std::pair{"blub_fish_10786v.obj", 0.015},
                       std::pair{"spot_2930v.obj", 0.03}, std::pair{"bunny_closed_3301v.obj", 0.03},
                       std::pair{"penguin_3362v.obj", 0.03}, std::pair{"torus_genus1_2304v.obj", 0.03}));
+
+// The coarse models, as `--no-remesh` solves them (GenerateParams::heat_options): on the 1-to-4
+// split of their triangles (twice, for these 2-3k-vertex models), read back at their vertices.
+// Within 1.5% of the exact geodesics (measured 0.6-1.43%), and closer than without the split
+// (1.2-2.1%).
+class RefinedSharedModel : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RefinedSharedModel, MatchesExactGeodesicsWithinOnePointFivePercent) {
+  WS_REQUIRE_SHARED_MODEL(path, GetParam());
+  const TriMesh m = read_mesh(path).mesh;
+  GenerateParams params;
+  params.model.working.remesh = false;
+  HeatOptions o = params.heat_options();
+  ASSERT_GT(o.refine_below, m.num_vertices());
+  const HeatGeodesics refined(m, o);
+  ASSERT_TRUE(refined.refined());
+  EXPECT_EQ(refined.mesh().num_vertices(), m.num_vertices());
+  o.refine_below = 0;
+  const HeatGeodesics plain(m, o);
+  ASSERT_FALSE(plain.refined());
+  // Errors are measured beyond 3 edge lengths of the input, as in the test above.
+  const double near = 3 * plain.mean_edge_length();
+  for (int source : {0, m.num_vertices() / 2}) {
+    const Eigen::VectorXd ref = test::exact_geodesic_distances(m, source);
+    const std::vector<int> src = {source};
+    const Eigen::VectorXd d = refined.distance(src);
+    ASSERT_EQ(d.size(), m.num_vertices());
+    EXPECT_EQ(d[source], 0.0);
+    const double err = mean_relative_error(d, ref, near);
+    const double err_plain = mean_relative_error(plain.distance(src), ref, near);
+    RecordProperty("err_src" + std::to_string(source), std::to_string(err));
+    EXPECT_LT(err, 0.015) << GetParam() << " source " << source;
+    EXPECT_LT(err, err_plain) << GetParam() << " source " << source;
+    // The batched solve gives the same field.
+    const Eigen::MatrixXd each = refined.distance_each(std::span<const int>(src), 1);
+    ASSERT_EQ(each.rows(), m.num_vertices());
+    EXPECT_LT((each.col(0) - d).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, RefinedSharedModel,
+                         ::testing::Values("spot_2930v.obj", "bunny_closed_3301v.obj",
+                                           "penguin_3362v.obj", "torus_genus1_2304v.obj"));
+
+// Sources inside faces land on the right faces of the split: a point at a corner, at an edge's
+// midpoint and inside each of the four sub-faces gives the distance the unsplit solver gives
+// (within the resolution) and 0 nearest to it.
+TEST(RefinedHeat, PointSourcesMapOntoTheSplitFaces) {
+  const TriMesh sphere = test::octa_sphere(3);  // 258 vertices
+  HeatOptions o;
+  o.refine_below = 1000;
+  const HeatGeodesics refined(sphere, o);
+  ASSERT_TRUE(refined.refined());
+  o.refine_below = 0;
+  const HeatGeodesics plain(sphere, o);
+  const int f = 17;
+  for (const Vec3& b : {Vec3(1, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.7, 0.2, 0.1), Vec3(0.1, 0.8, 0.1),
+                        Vec3(0.15, 0.15, 0.7), Vec3(0.3, 0.35, 0.35)}) {
+    const std::vector<SurfacePoint> src = {SurfacePoint{f, b}};
+    const Vec3 x = position(sphere, src[0]).normalized();
+    const Eigen::VectorXd d = refined.distance(std::span<const SurfacePoint>(src));
+    ASSERT_EQ(d.size(), sphere.num_vertices());
+    double err = 0.0;
+    int n = 0;
+    for (int v = 0; v < sphere.num_vertices(); ++v) {
+      const double exact = std::acos(std::clamp(sphere.vertex(v).normalized().dot(x), -1.0, 1.0));
+      if (exact < 0.3) continue;
+      err += std::abs(d[v] - exact) / exact;
+      ++n;
+    }
+    EXPECT_LT(err / n, 0.02) << b.transpose();
+    const Eigen::VectorXd p = plain.distance(std::span<const SurfacePoint>(src));
+    EXPECT_LT((d - p).cwiseAbs().maxCoeff(), 0.1) << b.transpose();
+  }
+  // Out-of-range sources are refused as without the split.
+  const std::vector<SurfacePoint> bad = {SurfacePoint{sphere.num_faces(), Vec3(1, 0, 0)}};
+  EXPECT_THROW(refined.distance(std::span<const SurfacePoint>(bad)), OptionError);
+  const std::vector<int> bad_v = {sphere.num_vertices()};
+  EXPECT_THROW(refined.distance(std::span<const int>(bad_v)), OptionError);
+}
 
 // kAuto's measure stays under its threshold on the isotropic working meshes, so the default
 // pipeline keeps the working mesh's own triangles (and its wires as they were); `--no-remesh`

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <numeric>
 #include <string>
@@ -50,6 +51,43 @@ void check_heat_input(const TriMesh& mesh, const HeatOptions& options) {
   if (!(options.time_factor > 0.0) || !std::isfinite(options.time_factor))
     throw OptionError("heat time factor must be positive, got " +
                       std::to_string(options.time_factor));
+  if (options.refine_below < 0)
+    throw OptionError("heat refine_below must be >= 0, got " + std::to_string(options.refine_below));
+}
+
+// The 1-to-4 split of every face at its edges' midpoints: vertex nv + e is the midpoint of edge e
+// (EdgeTopology's numbering), face f becomes faces 4f .. 4f + 3: one at each corner k (corner k,
+// then the midpoints of its two edges in the face's order) and the middle one.
+TriMesh midpoint_split(const TriMesh& m) {
+  const EdgeTopology topo(m);
+  const int nv = m.num_vertices(), nf = m.num_faces();
+  TriMesh out;
+  out.V.resize(nv + topo.num_edges(), 3);
+  out.V.topRows(nv) = m.V;
+  for (int e = 0; e < topo.num_edges(); ++e)
+    out.V.row(nv + e) = 0.5 * (m.V.row(topo.edges[e][0]) + m.V.row(topo.edges[e][1]));
+  out.F.resize(4 * nf, 3);
+  for (int f = 0; f < nf; ++f) {
+    // mid[k]: the midpoint of the edge from corner k to corner k + 1 (opposite corner k + 2).
+    int mid[3];
+    for (int k = 0; k < 3; ++k) mid[k] = nv + topo.face_edges[f][(k + 2) % 3];
+    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
+    out.F.row(4 * f + 0) << a, mid[0], mid[2];
+    out.F.row(4 * f + 1) << mid[0], b, mid[1];
+    out.F.row(4 * f + 2) << mid[2], mid[1], c;
+    out.F.row(4 * f + 3) << mid[0], mid[1], mid[2];
+  }
+  return out;
+}
+
+// A point of face f as a point of its 1-to-4 split (midpoint_split): the corner face whose
+// corner has barycentric >= 1/2, else the middle face.
+SurfacePoint split_point(const SurfacePoint& p) {
+  const double u = p.bary[0], v = p.bary[1], w = p.bary[2];
+  if (u >= 0.5) return {4 * p.face + 0, Vec3(2 * u - 1, 2 * v, 2 * w)};
+  if (v >= 0.5) return {4 * p.face + 1, Vec3(2 * u, 2 * v - 1, 2 * w)};
+  if (w >= 0.5) return {4 * p.face + 2, Vec3(2 * u, 2 * v, 2 * w - 1)};
+  return {4 * p.face + 3, Vec3(1 - 2 * w, 1 - 2 * u, 1 - 2 * v)};
 }
 
 SparseMatrix diagonal_matrix(const Eigen::VectorXd& d) {
@@ -93,6 +131,9 @@ struct HeatGeodesics::Impl {
   SparseSPDSolver heat_neumann;
   SparseSPDSolver heat_dirichlet;
   SparseSPDSolver poisson;
+  // Set when the mesh is solved on its 1-to-4 split (HeatOptions::refine_below): that mesh's
+  // solver, whose first nv vertices are this mesh's.
+  std::unique_ptr<HeatGeodesics> fine;
 
   Impl(const TriMesh& m, const HeatOptions& o)
       : mesh(m),
@@ -338,6 +379,14 @@ Eigen::MatrixXd HeatGeodesics::Impl::solve(const Eigen::MatrixXd& heat_rhs,
 
 HeatGeodesics::HeatGeodesics(const TriMesh& mesh, const HeatOptions& options)
     : impl_(std::make_unique<Impl>(mesh, options)) {
+  if (options.refine_below > 0 && mesh.num_vertices() < options.refine_below) {
+    check_heat_input(mesh, options);
+    impl_->nv = mesh.num_vertices();
+    impl_->nf = mesh.num_faces();
+    // The split is split again while it is still under refine_below vertices.
+    impl_->fine = std::make_unique<HeatGeodesics>(midpoint_split(mesh), options);
+    return;
+  }
   impl_->build();
 }
 
@@ -346,13 +395,35 @@ HeatGeodesics::HeatGeodesics(HeatGeodesics&&) noexcept = default;
 HeatGeodesics& HeatGeodesics::operator=(HeatGeodesics&&) noexcept = default;
 
 const TriMesh& HeatGeodesics::mesh() const { return impl_->mesh; }
-double HeatGeodesics::time_step() const { return impl_->t; }
-double HeatGeodesics::mean_edge_length() const { return impl_->h; }
-bool HeatGeodesics::has_boundary() const { return impl_->boundary; }
-bool HeatGeodesics::intrinsic() const { return impl_->intrinsic; }
+double HeatGeodesics::time_step() const { return impl_->fine ? impl_->fine->time_step() : impl_->t; }
+double HeatGeodesics::mean_edge_length() const {
+  return impl_->fine ? impl_->fine->mean_edge_length() : impl_->h;
+}
+bool HeatGeodesics::has_boundary() const {
+  return impl_->fine ? impl_->fine->has_boundary() : impl_->boundary;
+}
+bool HeatGeodesics::intrinsic() const {
+  return impl_->fine ? impl_->fine->intrinsic() : impl_->intrinsic;
+}
+bool HeatGeodesics::refined() const { return impl_->fine != nullptr; }
+
+namespace {
+
+std::vector<SurfacePoint> split_points(std::span<const SurfacePoint> points) {
+  std::vector<SurfacePoint> out;
+  out.reserve(points.size());
+  for (const SurfacePoint& p : points) out.push_back(split_point(p));
+  return out;
+}
+
+}  // namespace
 
 Eigen::VectorXd HeatGeodesics::distance(std::span<const int> source_vertices) const {
   if (source_vertices.empty()) throw OptionError("geodesic distance needs at least one source");
+  if (impl_->fine) {
+    for (int v : source_vertices) impl_->check_vertex(v);
+    return impl_->fine->distance(source_vertices).head(impl_->nv);
+  }
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(impl_->nv, 1);
   std::vector<std::vector<Sample>> samples(1);
   for (int v : source_vertices) {
@@ -367,6 +438,11 @@ Eigen::VectorXd HeatGeodesics::distance(std::span<const int> source_vertices) co
 
 Eigen::VectorXd HeatGeodesics::distance(std::span<const SurfacePoint> source_points) const {
   if (source_points.empty()) throw OptionError("geodesic distance needs at least one source");
+  if (impl_->fine) {
+    for (const SurfacePoint& p : source_points) impl_->check_point(p);
+    const std::vector<SurfacePoint> fine = split_points(source_points);
+    return impl_->fine->distance(std::span<const SurfacePoint>(fine)).head(impl_->nv);
+  }
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(impl_->nv, 1);
   std::vector<std::vector<Sample>> samples(1);
   for (const SurfacePoint& p : source_points) {
@@ -380,6 +456,14 @@ Eigen::VectorXd HeatGeodesics::distance(std::span<const SurfacePoint> source_poi
 
 Eigen::VectorXd HeatGeodesics::distance_to_polylines(
     std::span<const SurfacePolyline> polylines) const {
+  if (impl_->fine) {
+    std::vector<SurfacePolyline> fine;
+    for (const SurfacePolyline& line : polylines) {
+      for (const SurfacePoint& p : line) impl_->check_point(p);
+      fine.push_back(split_points(line));
+    }
+    return impl_->fine->distance_to_polylines(fine).head(impl_->nv);
+  }
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(impl_->nv, 1);
   std::vector<std::vector<Sample>> samples(1);
   double total = 0.0;
@@ -467,6 +551,8 @@ Eigen::MatrixXd solve_batched(const SolverImpl& impl, int n, int threads, const 
 Eigen::MatrixXd HeatGeodesics::distance_each(std::span<const int> source_vertices, int threads,
                                              const Progress& progress) const {
   for (int v : source_vertices) impl_->check_vertex(v);
+  if (impl_->fine)
+    return impl_->fine->distance_each(source_vertices, threads, progress).topRows(impl_->nv);
   return solve_batched(*impl_, static_cast<int>(source_vertices.size()), threads, progress,
                        [&](int k, int col, Eigen::MatrixXd& rhs, std::vector<Sample>& samples) {
                          const int v = source_vertices[k];
@@ -478,6 +564,11 @@ Eigen::MatrixXd HeatGeodesics::distance_each(std::span<const int> source_vertice
 Eigen::MatrixXd HeatGeodesics::distance_each(std::span<const SurfacePoint> source_points,
                                              int threads, const Progress& progress) const {
   for (const SurfacePoint& p : source_points) impl_->check_point(p);
+  if (impl_->fine) {
+    const std::vector<SurfacePoint> fine = split_points(source_points);
+    return impl_->fine->distance_each(std::span<const SurfacePoint>(fine), threads, progress)
+        .topRows(impl_->nv);
+  }
   return solve_batched(*impl_, static_cast<int>(source_points.size()), threads, progress,
                        [&](int k, int col, Eigen::MatrixXd& rhs, std::vector<Sample>& samples) {
                          const Sample s = impl_->point_sample(source_points[k]);

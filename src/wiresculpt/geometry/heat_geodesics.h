@@ -72,6 +72,12 @@ struct HeatOptions {
   HeatTriangulation triangulation = HeatTriangulation::kExtrinsic;
   // epsilon of the intrinsic mollification (IntrinsicOptions::mollify).
   double mollify = 1e-5;
+  // A mesh with fewer vertices than this (0: never) is solved on its triangles split 1-to-4 at
+  // their edges' midpoints, again until the split has at least this many vertices: the same
+  // surface at a half (a quarter, ...) of the edge length, whose distances at the input's vertices
+  // are read back. On a coarse mesh the heat method's error is that of its resolution, not of
+  // its triangles' shape (docs/method.md §2).
+  int refine_below = 0;
 };
 
 class HeatGeodesics {
@@ -104,6 +110,7 @@ class HeatGeodesics {
   double time_step() const;  // t
   double mean_edge_length() const;  // of the triangulation used (intrinsic when it is used)
   bool intrinsic() const;           // the operators are those of the intrinsic triangulation
+  bool refined() const;             // solved on the mesh's 1-to-4 split (refine_below)
   bool has_boundary() const;
 
  private:

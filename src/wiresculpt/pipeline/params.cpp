@@ -707,6 +707,8 @@ HeatOptions GenerateParams::heat_options() const {
   // shape; a remeshed working mesh gets it only when badly shaped (docs/method.md §2).
   h.triangulation = model.working.remesh ? HeatTriangulation::kAuto
                                           : HeatTriangulation::kIntrinsicDelaunay;
+  // The input itself, when coarse, is solved at half its edge length (docs/method.md §2).
+  if (!model.working.remesh) h.refine_below = kRefineInputBelow;
   return h;
 }
 

@@ -77,6 +77,11 @@ struct ParamInfo {
   nlohmann::json default_value;      // as a params file writes it
 };
 
+// With --no-remesh, an input with fewer vertices than this is solved by the heat method on its
+// 1-to-4 split, split again until it has this many (HeatOptions::refine_below): under ~20k
+// vertices its resolution, not its triangles, limits the distances' accuracy (docs/method.md §2).
+inline constexpr int kRefineInputBelow = 20000;
+
 // The options of a generation, as typed library structs. Defaults are the structs' own.
 struct GenerateParams {
   ModelOptions model;
