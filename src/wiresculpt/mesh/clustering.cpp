@@ -202,7 +202,7 @@ std::optional<ClusteredMesh> cluster_vertices(const TriMesh& mesh,
   };
   for (int v = 0; v < nv; ++v) set_key(v);
 
-  const MeshTopology input_topology = mesh_topology(mesh);
+  const MeshTopology input_topology = mesh_topology(mesh, topo);
   for (int round = 0; round < kMaxRounds; ++round) {
     Clustered c = cluster_once(mesh, topo, key, pinned);
     const std::vector<int> bad = defective_vertices(c.mesh);

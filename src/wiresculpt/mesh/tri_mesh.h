@@ -82,10 +82,8 @@ struct MeshTopology {
   int genus = 0;  // of a closed orientable surface: sum over components of (2 - chi_c - b_c) / 2
 };
 MeshTopology mesh_topology(const TriMesh& mesh);
-
-// True when every edge has at most two faces, no vertex is isolated and every vertex's faces form
-// a single fan (one cycle, or one open chain on the boundary).
-bool is_clean_manifold(const TriMesh& mesh);
+// The same with the mesh's adjacency already built.
+MeshTopology mesh_topology(const TriMesh& mesh, const EdgeTopology& topo);
 
 // Face component labels (0-based, by connectivity through shared vertices) and their count.
 std::vector<int> face_components(const TriMesh& mesh, int* num_components = nullptr);

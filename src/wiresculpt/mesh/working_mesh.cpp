@@ -51,6 +51,44 @@ struct ProjectToRepaired {
   }
 };
 
+// True when every edge has at most two faces, no vertex is isolated and every vertex's faces form
+// a single fan (one cycle, or one open chain on the boundary).
+bool is_clean_manifold(const TriMesh& mesh) {
+  const EdgeTopology topo(mesh);
+  for (int c : topo.edge_face_count)
+    if (c > 2) return false;
+  const int nv = mesh.num_vertices();
+  // Per vertex: its incident faces and, per face, the two other corners; count link components.
+  std::vector<std::vector<std::array<int, 2>>> link(nv);
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      link[mesh.F(f, k)].push_back({mesh.F(f, (k + 1) % 3), mesh.F(f, (k + 2) % 3)});
+    }
+  }
+  for (int v = 0; v < nv; ++v) {
+    const auto& l = link[v];
+    if (l.empty()) return false;
+    // Union-find over the link's edges (segments between neighbour vertices).
+    std::vector<int> nodes;
+    for (const auto& s : l) {
+      nodes.push_back(s[0]);
+      nodes.push_back(s[1]);
+    }
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    UnionFind link_sets(static_cast<int>(nodes.size()));
+    auto id = [&](int n) {
+      return static_cast<int>(std::lower_bound(nodes.begin(), nodes.end(), n) - nodes.begin());
+    };
+    int sets = static_cast<int>(nodes.size());
+    for (const auto& s : l) {
+      if (link_sets.unite(id(s[0]), id(s[1]))) --sets;
+    }
+    if (sets != 1) return false;
+  }
+  return true;
+}
+
 TriMesh to_tri_mesh(const SurfaceMesh& sm) {
   // sm has had its garbage collected: indices are contiguous.
   TriMesh out;
