@@ -271,6 +271,101 @@ TEST(Jig, SideClipsHoldASteepLoop) {
   std::filesystem::remove_all(stl.parent_path());
 }
 
+// A flat loop with a narrow hairpin lying on the plate: the legs 4.7 mm apart, so that each
+// crowds the other (a clip body 2.1 mm to the side of one leg would come within 2 mm of the
+// other), and its tip bent to a radius of about 2.4 mm, where a clip of the nominal section
+// swept along the bend would fold over itself (its inner side reaches 2.1 mm towards the bend's
+// centre). The clip at the tip, its inner side narrowed, is the only one that can hold that
+// stretch, and with it no stretch is longer than the span; its solid is valid, and the centre
+// line stays on its groove's axis all round the bend.
+ClosedBSpline hairpin_loop(double half_gap) {
+  // From the hairpin's root round a square and back, out along one leg, round the tip and back
+  // along the other.
+  const std::vector<Vec2> corners{{20.0, -half_gap}, {20.0, -30.0}, {-30.0, -30.0},
+                                  {-30.0, 30.0},     {20.0, 30.0},  {20.0, half_gap},
+                                  {45.0, half_gap}};
+  std::vector<Vec2> pts;
+  auto line = [&](const Vec2& a, const Vec2& b) {
+    const int n = static_cast<int>(std::ceil((b - a).norm() / 0.5));
+    for (int k = 0; k < n; ++k) pts.push_back(a + (b - a) * (static_cast<double>(k) / n));
+  };
+  for (size_t k = 0; k + 1 < corners.size(); ++k) line(corners[k], corners[k + 1]);
+  for (int k = 0; k < 16; ++k) {
+    const double a = M_PI / 2.0 - M_PI * k / 16.0;
+    pts.emplace_back(45.0 + half_gap * std::cos(a), half_gap * std::sin(a));
+  }
+  line({45.0, -half_gap}, {20.0, -half_gap});
+  const int n = static_cast<int>(pts.size());
+  Eigen::MatrixX3d P(n, 3);
+  for (int i = 0; i < n; ++i) {
+    Vec2 sum = Vec2::Zero();  // the square's corners rounded a little
+    for (int k = -1; k <= 1; ++k) sum += pts[((i + k) % n + n) % n];
+    const Vec2 q = sum / 3.0;
+    // A little out of the plane, so that the clips' tops are not all coplanar.
+    P.row(i) << q.x(), q.y(), 0.02 * q.x() + 0.01 * q.y();
+  }
+  return make_closed_bspline(P);
+}
+
+TEST(Jig, ANarrowedClipHoldsATightHairpin) {
+  const ClosedBSpline wire = hairpin_loop(2.35);
+  const double L = wire.length();
+  double tip_arc = 0.0, tip_radius = INFINITY;
+  for (double s = 0.0; s < L; s += 0.1) {
+    const double t = wire.parameter_at_length(s);
+    if (wire.evaluate(t).x() > 40.0 && 1.0 / wire.curvature(t) < tip_radius)
+      tip_radius = 1.0 / wire.curvature(t), tip_arc = s;
+  }
+  JigOptions o;
+  // The nominal section (2.11 mm to the side for this wire) folds on a bend under 2.84 mm.
+  ASSERT_LT(tip_radius, 2.7);
+  ASSERT_GT(tip_radius, 2.2);
+  // Flat, and tilted by 20° across the legs (a tilt at which an earlier attempt at such clips
+  // never finished).
+  for (const Vec3& up : {Vec3(Vec3::UnitZ()), Vec3(std::sin(0.35), 0.0, std::cos(0.35))}) {
+    SCOPED_TRACE("up " + std::to_string(up.x()));
+    const Jig jig = make_jig(wire, up, o);
+    ASSERT_FALSE(jig.supports.empty());
+    EXPECT_LE(jig.largest_span_mm, o.span()) << jig.supports.size() << " supports";
+    EXPECT_TRUE(jig.notes.empty()) << jig.notes.front();
+    std::vector<Grip> grips;
+    std::vector<double> arcs;
+    const JigSupport* at_tip = nullptr;
+    for (const JigSupport& s : jig.supports) {
+      grips.push_back({s.grip_from_mm, s.grip_to_mm});
+      arcs.push_back(s.arc_mm);
+      EXPECT_GE(s.clearance_mm, o.post_clearance_mm);
+      if (in_stretch(tip_arc, s.grip_from_mm, s.grip_to_mm, 0.0, L)) at_tip = &s;
+    }
+    check_jig(jig.solid, wire, grips, arcs, o.wire_mm, o.clearance_mm, o.span(),
+              o.post_clearance_mm);
+    // Tilted, the legs stand at other heights and the span may be kept without the tip.
+    if (up.z() != 1.0) continue;
+    ASSERT_NE(at_tip, nullptr) << "no clip holds the hairpin's tip";
+    // Without it the legs would go unsupported: its neighbours are more than the span apart.
+    {
+      std::vector<double> others;
+      for (double a : arcs)
+        if (a != at_tip->arc_mm) others.push_back(a);
+      double largest = 0.0;
+      for (size_t k = 0; k < others.size(); ++k)
+        largest = std::max(largest, std::fmod(others[(k + 1) % others.size()] - others[k] + L, L));
+      EXPECT_GT(largest, o.span());
+    }
+    // All round the tip's grip, every 0.1 mm: the centre line on the groove's axis.
+    const ClosestPointQuery query(jig.solid);
+    const double r_groove = 0.5 * (o.wire_mm + o.clearance_mm);
+    const double grip = std::fmod(at_tip->grip_to_mm - at_tip->grip_from_mm + L, L);
+    for (double d = 0.5; d <= grip - 0.5; d += 0.1) {
+      const Vec3 p =
+          wire.evaluate(wire.parameter_at_length(std::fmod(at_tip->grip_from_mm + d, L)));
+      EXPECT_NEAR((position(jig.solid, query.closest(p)) - p).norm(), r_groove,
+                  0.5 * o.clearance_mm + 0.02)
+          << d << " mm into the tip's grip";
+    }
+  }
+}
+
 // A plate larger than the bed is cut into labelled parts: each fits the bed and is one closed,
 // manifold solid (also read back from STL), the parts do not overlap, lie within the whole, and
 // together are the whole less the cuts' and keys' clearance and the engraved labels.

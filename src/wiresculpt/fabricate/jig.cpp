@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <string>
 #include <tuple>
@@ -48,9 +49,14 @@ constexpr double kPostInClip = 0.6;  // how far a post reaches into its clip bod
 constexpr double kCutterOver = 1.5;  // the groove cutter runs past the body at each end
 constexpr double kMaxArm = 15.0;     // a side clip's arm: at most this longer than the shortest
 
-// The sizes of a clip for this wire.
+// The sizes of a clip for this wire. The body's section is the rectangle from -left to right
+// across the wire (along mouth × tangent) and from bottom to top along the mouth, about the
+// wire's centre; at a tight bend the side on the inside of the bend and the bottom may be
+// narrower than the nominal half_width (fit_clip).
 struct ClipShape {
-  double r_wire, r_groove, wall, half_width, bottom, top;
+  double r_wire = 0.0, r_groove = 0.0, wall = 0.0, half_width = 0.0, bottom = 0.0, top = 0.0;
+  double left = 0.0, right = 0.0;
+  ClipShape() = default;
   explicit ClipShape(const JigOptions& o)
       : r_wire(0.5 * o.wire_mm),
         r_groove(0.5 * (o.wire_mm + o.clearance_mm)),
@@ -58,13 +64,20 @@ struct ClipShape {
         half_width(r_groove + wall),
         bottom(-(r_groove + wall)),
         // The mouth is 0.9 wire diameters wide: the wire snaps past it.
-        top(std::sqrt(std::max(0.0, r_groove * r_groove - std::pow(0.45 * o.wire_mm, 2)))) {}
+        top(std::sqrt(std::max(0.0, r_groove * r_groove - std::pow(0.45 * o.wire_mm, 2)))),
+        left(half_width),
+        right(half_width) {}
+  // The thinnest wall left beside and under the groove at a tight bend.
+  double min_side() const { return r_groove + 0.5 * wall; }
+  double min_bottom() const { return r_groove + 0.7 * wall; }
 };
 
-// Wire samples every kSampleMm: parameter, position, unit tangent, curvature, arc length.
+// Wire samples every kSampleMm: parameter, position, unit tangent, arc length, and the largest
+// curvature within half a spacing of the sample (found at quarter spacings) with the principal
+// normal there (zero where the wire is straight).
 struct WireSamples {
   std::vector<double> t, s, kappa;
-  std::vector<Vec3> p, tangent;
+  std::vector<Vec3> p, tangent, normal;
   double length = 0.0;
 };
 
@@ -72,13 +85,24 @@ WireSamples sample_wire(const ClosedBSpline& w) {
   WireSamples ws;
   ws.length = w.length();
   const int n = std::max(16, static_cast<int>(std::ceil(ws.length / kSampleMm)));
-  const Eigen::VectorXd t = w.parameters_by_arc_length(n);
+  const Eigen::VectorXd t = w.parameters_by_arc_length(4 * n);
+  std::vector<double> kappa(4 * n);
+  for (int q = 0; q < 4 * n; ++q) kappa[q] = w.curvature(t[q]);
   for (int i = 0; i < n; ++i) {
-    ws.t.push_back(t[i]);
+    const double ti = t[4 * i];
+    ws.t.push_back(ti);
     ws.s.push_back(ws.length * i / n);
-    ws.p.push_back(w.evaluate(t[i]));
-    ws.tangent.push_back(w.derivative(t[i], 1).normalized());
-    ws.kappa.push_back(w.curvature(t[i]));
+    ws.p.push_back(w.evaluate(ti));
+    ws.tangent.push_back(w.derivative(ti, 1).normalized());
+    int peak = 4 * i;
+    for (int d = -2; d <= 2; ++d) {
+      const int q = ((4 * i + d) % (4 * n) + 4 * n) % (4 * n);
+      if (kappa[q] > kappa[peak]) peak = q;
+    }
+    const Vec3 d1 = w.derivative(t[peak], 1).normalized(), d2 = w.derivative(t[peak], 2);
+    const Vec3 across = d2 - d2.dot(d1) * d1;
+    ws.normal.push_back(across.norm() > 1e-12 ? Vec3(across.normalized()) : Vec3::Zero());
+    ws.kappa.push_back(kappa[peak]);
   }
   return ws;
 }
@@ -126,6 +150,7 @@ struct Box3 {
 struct Candidate {
   bool ok = false;
   JigSupport support;
+  ClipShape shape;             // the clip's section, narrowed at a tight bend
   double grip = 0.0;           // half length of the clip body along the wire
   Vec3 toward = Vec3::Zero();  // the clip's open direction before it is made ⟂ the wire
   std::vector<Box3> arm;       // side clips: the arm and its brace
@@ -140,34 +165,85 @@ struct Rejections {
 double post_radius_top(double height, double cap) { return std::min(cap, 1.2 + 0.01 * height); }
 double post_radius_base(double height, double r_top) { return r_top + 0.3 + 0.015 * height; }
 
-// Within `reach` samples of i the clip follows the wire: bends gentle enough for its body, and
-// |tangent · toward| at most max_dot (an under clip: the wire not too steep; a side clip: the arm
-// not along the wire, so the clip's frame does not turn over).
+// The clip's frame at sample j: its mouth and the direction across the wire (the sweep's).
+void clip_frame(const WireSamples& w, int j, const Vec3& toward, Vec3& open, Vec3& side) {
+  open = open_direction(w.tangent[j], toward);
+  side = open.cross(w.tangent[j]);
+}
+
+// Within `reach` samples of i the clip follows the wire: |tangent · toward| at most max_dot (an
+// under clip: the wire not too steep; a side clip: the arm not along the wire, so the clip's
+// frame does not turn over), and a body swept along the wire that does not fold over itself.
+// A section swept along a bend of radius R folds where it reaches R towards the bend's centre,
+// so every corner of it stays within 0.85 R - 0.3 mm that way (the groove's too): where the
+// nominal section reaches further, the side on the inside of the bend and then the bottom are
+// narrowed in `shape`, down to a wall of half and 0.7 the nominal; a bend tighter than that is
+// refused. `shape` starts as `clip`.
 bool clip_fits(const WireSamples& w, int i, int reach, const Vec3& toward, double max_dot,
-               const ClipShape& clip, Rejections& why) {
+               const ClipShape& clip, const JigOptions& o, ClipShape& shape, Rejections& why) {
   const int n = static_cast<int>(w.p.size());
+  shape = clip;
+  const double r_cut = clip.r_groove / std::cos(std::numbers::pi / o.segments);
   for (int k = -reach; k <= reach; ++k) {
     const int j = ((i + k) % n + n) % n;
     if (std::abs(w.tangent[j].dot(toward)) > max_dot) return ++why.steep, false;
-    if (w.kappa[j] * (clip.half_width + 0.5) > 0.6) return ++why.bent, false;
+    if (w.kappa[j] < 1e-9 || w.normal[j].squaredNorm() == 0.0) continue;
+    const double limit = 0.85 / w.kappa[j] - 0.3;  // how far the section may reach inwards
+    if (r_cut > limit) return ++why.bent, false;
+    Vec3 open, side;
+    clip_frame(w, j, toward, open, side);
+    const double nx = w.normal[j].dot(side), ny = w.normal[j].dot(open);
+    double& across = nx > 0.0 ? shape.right : shape.left;
+    auto reach_y = [&] { return ny > 0.0 ? shape.top * ny : -shape.bottom * -ny; };
+    if (across * std::abs(nx) + reach_y() > limit && std::abs(nx) > 1e-9)
+      across = std::max(shape.min_side(), (limit - reach_y()) / std::abs(nx));
+    if (across * std::abs(nx) + reach_y() > limit && ny < -1e-9)
+      shape.bottom = -std::max(shape.min_bottom(), (limit - across * std::abs(nx)) / -ny);
+    if (across * std::abs(nx) + reach_y() > limit + 1e-9) return ++why.bent, false;
   }
   return true;
 }
 
-// The smallest gap between the clip body at sample i (a segment between its ends, thickened by
-// the body's half diagonal) and the wire beyond the grip; only wire far enough along not to be
-// where the body holds it or leaves it counts.
-double body_clearance(const WireSamples& w, int i, int reach, double grip, const ClipShape& clip,
-                      const JigOptions& o) {
+// The distance from q to the clip's section at sample j (a rectangle across the wire there).
+double section_distance(const WireSamples& w, int j, const Vec3& toward, const ClipShape& shape,
+                        const Vec3& q) {
+  Vec3 open, side;
+  clip_frame(w, j, toward, open, side);
+  const Vec3 d = q - w.p[j];
+  const double x = d.dot(side), y = d.dot(open), z = d.dot(w.tangent[j]);
+  const double dx = std::max({0.0, x - shape.right, -shape.left - x});
+  const double dy = std::max({0.0, y - shape.top, shape.bottom - y});
+  return std::sqrt(dx * dx + dy * dy + z * z);
+}
+
+// The smallest gap between the clip body at sample i (its sections at the samples it holds,
+// less half their spacing) and the wire beyond the grip. Where the wire leaves the body (within
+// kCutterOver + the clearance + 1 mm of the grip's ends) it only has to move away from the body
+// at least half as fast as along a straight wire; wire that turns back there is -infinity.
+double body_clearance(const WireSamples& w, int i, double grip, const Vec3& toward,
+                      const ClipShape& shape, const JigOptions& o) {
   const int n = static_cast<int>(w.p.size());
-  const Vec3 grip_a = w.p[((i - reach) % n + n) % n], grip_b = w.p[(i + reach) % n];
-  const double body_radius = std::sqrt(2.0) * clip.half_width;
+  const double spacing = w.length / n;
+  const int held = static_cast<int>(std::floor(grip / spacing));
+  const double leaving = kCutterOver + shape.r_wire + o.post_clearance_mm + 1.0;
+  // Wire farther than this from the clip's centre is clear of it.
+  const double body_reach =
+      grip + std::hypot(std::max(shape.left, shape.right), std::max(-shape.bottom, shape.top));
+  const double far = body_reach + shape.r_wire + o.post_clearance_mm + 1.0;
   double clearance = INFINITY;
-  for (int j = 0; j < n; ++j)
-    if (cyclic_gap(w.s[j], w.s[i], w.length) >
-        grip + kCutterOver + body_radius + clip.r_wire + o.post_clearance_mm + 1.0)
-      clearance = std::min(
-          clearance, point_segment_distance(w.p[j], grip_a, grip_b) - body_radius - clip.r_wire);
+  for (int j = 0; j < n; ++j) {
+    const double gap = cyclic_gap(w.s[j], w.s[i], w.length);
+    if (gap <= grip || (w.p[j] - w.p[i]).norm() > far) continue;
+    double d = INFINITY;
+    for (int k = -held; k <= held; ++k)
+      d = std::min(d, section_distance(w, ((i + k) % n + n) % n, toward, shape, w.p[j]));
+    d -= 0.5 * spacing;
+    if (gap <= grip + leaving) {
+      if (d < std::min(o.post_clearance_mm, 0.5 * (gap - grip))) return -INFINITY;
+    } else {
+      clearance = std::min(clearance, d - shape.r_wire);
+    }
+  }
   return clearance;
 }
 
@@ -194,13 +270,18 @@ Candidate evaluate_under(const WireSamples& w, int i, const Vec3& up, double pla
   const double slope = std::abs(w.tangent[i].dot(up));
   if (slope > kMaxSlope) return ++why.steep, c;
   const double cos_a = open_direction(w.tangent[i], up).dot(up);
-  const double top_depth = -clip.bottom / cos_a - kPostInClip;          // below the wire's centre
-  const double height = p.dot(up) - top_depth - plate_top;              // above the plate
-  const double r_top = post_radius_top(height, 0.8 * clip.half_width);  // inside the clip
-  const double r_base = post_radius_base(height, r_top);
-  const double grip = r_top + clip.r_wire + o.post_clearance_mm + 0.5;
+  // The grip from the nominal section's post; a narrowed section's is no thicker.
+  const double nominal_height = p.dot(up) + clip.bottom / cos_a + kPostInClip - plate_top;
+  const double grip = post_radius_top(nominal_height, 0.8 * clip.half_width) + clip.r_wire +
+                      o.post_clearance_mm + 0.5;
   const int reach = static_cast<int>(std::ceil((grip + kCutterOver) / kSampleMm));
-  if (!clip_fits(w, i, reach, up, kMaxSlope + 0.1, clip, why)) return c;
+  if (!clip_fits(w, i, reach, up, kMaxSlope + 0.1, clip, o, c.shape, why)) return c;
+  const ClipShape& shape = c.shape;
+  const double top_depth = -shape.bottom / cos_a - kPostInClip;  // below the wire's centre
+  const double height = p.dot(up) - top_depth - plate_top;       // above the plate
+  const double r_top =
+      post_radius_top(height, 0.8 * std::min(shape.left, shape.right));  // inside the clip
+  const double r_base = post_radius_base(height, r_top);
   const Vec3 post_top = p - top_depth * up;
   const Vec3 post_base = p - (p.dot(up) - plate_top) * up;
   const int n = static_cast<int>(w.p.size());
@@ -211,7 +292,7 @@ Candidate evaluate_under(const WireSamples& w, int i, const Vec3& up, double pla
     const double to_axis = point_segment_distance(w.p[j], post_top, post_base, &u);
     clearance = std::min(clearance, to_axis - (r_top + u * (r_base - r_top)) - clip.r_wire);
   }
-  clearance = std::min(clearance, body_clearance(w, i, reach, grip, clip, o));
+  clearance = std::min(clearance, body_clearance(w, i, grip, up, shape, o));
   if (clearance < o.post_clearance_mm) return ++why.crowded, c;
   c.grip = grip;
   c.toward = up;
@@ -257,10 +338,12 @@ Box3 arm_web(const WireSamples& w, int i, const Vec3& a, const Vec3& arm_end, do
 // A side clip at sample i with its arm along the horizontal unit `a` (from the clip towards the
 // post), `arm` mm from where it enters the clip body to the post's axis: the post, the arm and
 // its brace, and their smallest gap to the wire (the post to all of it, the arm and brace beyond
-// the grip, the body to the wire far along). Stops early once below post_clearance_mm.
+// the grip, the body to the wire far along). Stops early once below post_clearance_mm. `clip`
+// is the section fitted to the wire there (clip_fits).
 Candidate side_at(const WireSamples& w, int i, const Vec3& up, const Vec3& a, double arm,
                   double plate_top, const ClipShape& clip, const JigOptions& o) {
   Candidate c;
+  c.shape = clip;
   const Vec3 p = w.p[i];
   const Vec3 mouth = open_direction(w.tangent[i], -a);
   const double arm_half = 0.85 * clip.half_width;
@@ -300,8 +383,7 @@ Candidate side_at(const WireSamples& w, int i, const Vec3& up, const Vec3& a, do
           clearance, point_segment_distance(w.p[j], arm_end, axis) - 1.2 * arm_half - clip.r_wire);
   }
   if (clearance < o.post_clearance_mm) return c;
-  const int reach = static_cast<int>(std::ceil((c.grip + kCutterOver) / kSampleMm));
-  clearance = std::min(clearance, body_clearance(w, i, reach, c.grip, clip, o));
+  clearance = std::min(clearance, body_clearance(w, i, c.grip, -a, clip, o));
   if (clearance < o.post_clearance_mm) return c;
   c.toward = -a;
   c.support.kind = JigSupportKind::Side;
@@ -348,10 +430,11 @@ Candidate evaluate_side(const WireSamples& w, int i, const Vec3& up, double plat
   Rejections each;  // over the directions; the place counts once, for its likeliest reason
   bool fits = false;
   for (const Vec3& a : arm_directions(w.tangent[i], up)) {
-    if (!clip_fits(w, i, reach, a, 0.7, clip, each)) continue;
+    ClipShape shape;
+    if (!clip_fits(w, i, reach, -a, 0.8, clip, o, shape, each)) continue;
     fits = true;
     for (double arm = arm_half + 1.0; arm <= arm_half + 1.0 + kMaxArm; arm += 1.0) {
-      Candidate c = side_at(w, i, up, a, arm, plate_top, clip, o);
+      Candidate c = side_at(w, i, up, a, arm, plate_top, shape, o);
       if (!c.ok) continue;
       const double key = std::min(c.support.clearance_mm, o.post_clearance_mm + 2.0) - 0.01 * arm;
       if (key > best_key) best_key = key, best = std::move(c);
@@ -528,10 +611,12 @@ void clip_meshes(const ClosedBSpline& wire, const JigSupport& s, double grip, co
   {
     std::vector<Vec3> path, side, open;
     frames(along(s.arc_mm - grip, s.arc_mm + grip, 0.5), path, side, open);
-    const double hw = clip.half_width;
-    const std::vector<Vec2> rect{
-        {-hw, clip.bottom}, {hw, clip.bottom}, {hw, clip.top}, {-hw, clip.top}};
-    body = sweep(path, side, open, rect, Vec2(0.0, 0.5 * (clip.bottom + clip.top)));
+    const std::vector<Vec2> rect{{-clip.left, clip.bottom},
+                                 {clip.right, clip.bottom},
+                                 {clip.right, clip.top},
+                                 {-clip.left, clip.top}};
+    body = sweep(path, side, open, rect,
+                 Vec2(0.5 * (clip.right - clip.left), 0.5 * (clip.bottom + clip.top)));
   }
   {
     std::vector<Vec3> path, side, open;
@@ -851,12 +936,35 @@ bool split_plate(Jig& jig, const std::vector<Held>& held, const Rect& plate, dou
 
 namespace {
 
+// A support's post (and arm) with its clip body, less its groove. Empty when a piece does not
+// check out as a solid or a boolean fails (a clip at a bend its sweep could not follow): the
+// support is then left out.
+TriMesh holder_solid(const ClosedBSpline& wire, const Candidate& c, const Vec3& up,
+                     const JigOptions& o) {
+  const JigSupport& s = c.support;
+  TriMesh body, cutter;
+  clip_meshes(wire, s, c.grip, c.toward, c.shape, o, body, cutter);
+  if (!check_solid(body).valid() || !check_solid(cutter).valid()) return {};
+  std::vector<TriMesh> holder{frustum(s.base_mm - 1.0 * up, s.post_top_mm, s.post_radius_base_mm,
+                                      s.post_radius_top_mm, o.segments),
+                              body};
+  for (const Box3& b : c.arm) holder.push_back(box(b.centre, b.axes, b.half));
+  try {
+    return solid_difference(solid_union(holder), cutter);
+  } catch (const SolverError&) {
+    return {};
+  }
+}
+
 // Step 1: the supports. Every place 1 mm apart along the wire that can take a clip, then the walk
-// that keeps the unsupported stretches shortest; the notes say what could not be met. Returns the
-// chosen places in arc order (empty when none can take a clip).
-std::vector<int> choose_supports(const WireSamples& w, const Vec3& up, double plate_top,
-                                 const ClipShape& clip, const JigOptions& o,
-                                 std::vector<Candidate>& cand, Jig& jig) {
+// that keeps the unsupported stretches shortest, and each chosen support's solid (holder_solid);
+// a support whose solid fails is left out and the walk made again without it. The notes say what
+// could not be met. Returns the chosen places in arc order with their solids in `held` (empty
+// when none can take a clip).
+std::vector<int> choose_supports(const ClosedBSpline& wire, const WireSamples& w, const Vec3& up,
+                                 double plate_top, const ClipShape& clip, const JigOptions& o,
+                                 std::vector<Candidate>& cand, std::vector<TriMesh>& held, Jig& jig,
+                                 const Progress& progress) {
   const int n = static_cast<int>(w.p.size());
   cand.assign(static_cast<size_t>(n), Candidate{});
   std::vector<int> ok;
@@ -865,6 +973,30 @@ std::vector<int> choose_supports(const WireSamples& w, const Vec3& up, double pl
     cand[i] = evaluate_candidate(w, i, up, plate_top, clip, o, why);
     if (cand[i].ok) ok.push_back(i);
   }
+  std::map<int, TriMesh> made;  // by sample
+  int left_out = 0;
+  std::vector<int> best;
+  while (!ok.empty()) {
+    best = best_walk(ok, w, jig.span_limit_mm);
+    bool all_made = true;
+    for (int i : best) {
+      if (made.count(i)) continue;
+      TriMesh solid = holder_solid(wire, cand[i], up, o);
+      progress.check_cancel();
+      if (solid.num_faces() == 0) {
+        ok.erase(std::find(ok.begin(), ok.end(), i));
+        ++left_out, all_made = false;
+        continue;
+      }
+      made.emplace(i, std::move(solid));
+      progress.report("jig", 0.8 * std::min(1.0, static_cast<double>(made.size()) / best.size()));
+    }
+    if (all_made) break;
+  }
+  if (left_out > 0)
+    jig.notes.push_back(std::to_string(left_out) + " place" + (left_out > 1 ? "s" : "") +
+                        " whose clip did not come out a valid solid " +
+                        (left_out > 1 ? "were" : "was") + " left out");
   if (ok.empty()) {
     jig.notes.push_back("no place on the wire can take a clip: of " + std::to_string(n) +
                         " places 1 mm apart, " + std::to_string(why.steep) + " are steep, " +
@@ -872,8 +1004,9 @@ std::vector<int> choose_supports(const WireSamples& w, const Vec3& up, double pl
                         std::to_string(why.crowded) + " crowded by other parts of the wire");
     return {};
   }
-  std::vector<int> best = best_walk(ok, w, jig.span_limit_mm);
   std::sort(best.begin(), best.end());
+  held.clear();
+  for (int i : best) held.push_back(std::move(made.at(i)));
   jig.largest_span_mm = largest_gap(best, w);
   if (jig.largest_span_mm > jig.span_limit_mm + 1e-9)
     jig.notes.push_back(
@@ -884,32 +1017,23 @@ std::vector<int> choose_supports(const WireSamples& w, const Vec3& up, double pl
   return best;
 }
 
-// Step 2: each support's post and clip body, less its groove (held[k] for support k), and the
-// plate under them all (a box a little larger than the posts' feet), first in the returned list.
-std::vector<TriMesh> held_parts(const ClosedBSpline& wire, const std::vector<Candidate>& cand,
-                                const std::vector<int>& best, double plate_top,
-                                const ClipShape& clip, const JigOptions& o, Jig& jig, Rect& plate,
-                                const Progress& progress) {
+// Step 2: the supports' solids (held[k] for support k), and the plate under them all (a box a
+// little larger than the posts' feet), first in the returned list.
+std::vector<TriMesh> held_parts(const std::vector<Candidate>& cand, const std::vector<int>& best,
+                                std::vector<TriMesh>& held, double plate_top, const JigOptions& o,
+                                Jig& jig, Rect& plate) {
   const Vec3& up = jig.up;
   Vec3 e1, e2;
   perpendiculars(up, e1, e2);
   std::vector<TriMesh> parts;
   double lo1 = INFINITY, hi1 = -INFINITY, lo2 = INFINITY, hi2 = -INFINITY;
   for (size_t k = 0; k < best.size(); ++k) {
-    const Candidate& c = cand[best[k]];
-    jig.supports.push_back(c.support);
-    const JigSupport& s = c.support;
-    TriMesh body, cutter;
-    clip_meshes(wire, s, c.grip, c.toward, clip, o, body, cutter);
-    std::vector<TriMesh> holder{frustum(s.base_mm - 1.0 * up, s.post_top_mm, s.post_radius_base_mm,
-                                        s.post_radius_top_mm, o.segments),
-                                body};
-    for (const Box3& b : c.arm) holder.push_back(box(b.centre, b.axes, b.half));
-    parts.push_back(solid_difference(solid_union(holder), cutter));
+    const JigSupport& s = cand[best[k]].support;
+    jig.supports.push_back(s);
+    parts.push_back(std::move(held[k]));
     const double r = s.post_radius_base_mm + 3.0;
     lo1 = std::min(lo1, s.base_mm.dot(e1) - r), hi1 = std::max(hi1, s.base_mm.dot(e1) + r);
     lo2 = std::min(lo2, s.base_mm.dot(e2) - r), hi2 = std::max(hi2, s.base_mm.dot(e2) + r);
-    progress.report("jig", 0.8 * (k + 1) / best.size());
   }
   const Vec3 axes[3] = {e1, e2, up};
   const Vec3 centre = 0.5 * (lo1 + hi1) * e1 + 0.5 * (lo2 + hi2) * e2 +
@@ -971,15 +1095,16 @@ Jig make_jig(const ClosedBSpline& wire, const Vec3& up_in, const JigOptions& o,
   const double plate_top = low - clip.r_wire - o.post_clearance_mm;
 
   std::vector<Candidate> cand;
-  const std::vector<int> best = choose_supports(w, jig.up, plate_top, clip, o, cand, jig);
+  std::vector<TriMesh> held;
+  const std::vector<int> best =
+      choose_supports(wire, w, jig.up, plate_top, clip, o, cand, held, jig, progress);
   progress.check_cancel();
   if (best.empty()) {
     jig.parts = 0;
     return jig;
   }
   Rect plate;
-  const std::vector<TriMesh> parts =
-      held_parts(wire, cand, best, plate_top, clip, o, jig, plate, progress);
+  const std::vector<TriMesh> parts = held_parts(cand, best, held, plate_top, o, jig, plate);
   jig.fits_bed = std::max(jig.footprint_mm[0], jig.footprint_mm[1]) <= o.bed_mm;
   jig.solid = float_safe_solid(solid_union(parts));
   progress.report("jig", 0.95);

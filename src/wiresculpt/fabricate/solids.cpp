@@ -12,9 +12,11 @@
 #include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/boost/graph/helpers.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
+#include <exception>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "wiresculpt/core/error.h"
@@ -95,7 +97,8 @@ bool folds(const Mesh& m, Mesh::Halfedge_index h, const Kernel::Point_3& to) {
 }
 
 // Collapses edges shorter than `shortest` to their midpoints, shortest first, where the collapse
-// keeps the surface a manifold (the link condition) and folds no face over; repeated until none is left that can go.
+// keeps the surface a manifold (the link condition) and folds no face over; repeated until none is
+// left that can go.
 void collapse_short_edges(Mesh& m, double shortest) {
   const double limit = shortest * shortest;
   auto length2 = [&](Mesh::Edge_index e) {
@@ -140,7 +143,8 @@ std::string SolidCheck::problem() const {
   add(!manifold, "not manifold");
   add(!outward, "not outward-oriented");
   add(self_intersecting, "self-intersecting");
-  if (degenerate_faces > 0) add(true, (std::to_string(degenerate_faces) + " degenerate faces").c_str());
+  if (degenerate_faces > 0)
+    add(true, (std::to_string(degenerate_faces) + " degenerate faces").c_str());
   return s;
 }
 
@@ -175,7 +179,8 @@ TriMesh weld_equal_vertices(const TriMesh& mesh) {
   std::vector<Vec3> kept;
   for (int i = 0; i < mesh.num_vertices(); ++i) {
     const Vec3 p = mesh.vertex(i);
-    const auto [it, added] = index.try_emplace({p.x(), p.y(), p.z()}, static_cast<int>(kept.size()));
+    const auto [it, added] =
+        index.try_emplace({p.x(), p.y(), p.z()}, static_cast<int>(kept.size()));
     if (added) kept.push_back(p);
     remap[i] = it->second;
   }
@@ -262,6 +267,21 @@ TriMesh concatenate_meshes(std::span<const TriMesh> parts) {
   return out;
 }
 
+namespace {
+
+// A corefinement, with CGAL's own failures (a precondition, or constraints that cross where an
+// input touches itself) as SolverError naming `what`, so that callers can leave a part out.
+template <class F>
+bool corefine(const char* what, F&& run) {
+  try {
+    return run();
+  } catch (const std::exception& e) {  // CGAL::Failure_exception and the triangulation's own
+    throw SolverError(std::string(what) + ": CGAL failed (" + e.what() + ")");
+  }
+}
+
+}  // namespace
+
 TriMesh solid_union(std::span<const TriMesh> parts) {
   // Batches of parts with pairwise apart boxes, in order: each batch is one corefinement.
   std::vector<std::vector<const TriMesh*>> batches;
@@ -290,7 +310,7 @@ TriMesh solid_union(std::span<const TriMesh> parts) {
       continue;
     }
     ExactMesh out;
-    if (!PMP::corefine_and_compute_union(acc, next, out))
+    if (!corefine("solid union", [&] { return PMP::corefine_and_compute_union(acc, next, out); }))
       throw SolverError("solid union: the result would not be a manifold solid");
     acc = std::move(out);
   }
@@ -299,7 +319,8 @@ TriMesh solid_union(std::span<const TriMesh> parts) {
 
 TriMesh solid_difference(const TriMesh& a, const TriMesh& b) {
   ExactMesh ma = to_cgal<ExactMesh>(a), mb = to_cgal<ExactMesh>(b), out;
-  if (!PMP::corefine_and_compute_difference(ma, mb, out))
+  if (!corefine("solid difference",
+                [&] { return PMP::corefine_and_compute_difference(ma, mb, out); }))
     throw SolverError("solid difference: the result would not be a manifold solid");
   return from_cgal(out);
 }

@@ -20,7 +20,8 @@ struct SolidCheck {
   int degenerate_faces = 0;       // faces of zero area (collinear corners)
   int components = 0;             // connected components of faces
   double volume = 0.0;            // enclosed volume, in the mesh's units cubed
-  bool valid() const { return closed && manifold && outward && !self_intersecting && degenerate_faces == 0;
+  bool valid() const {
+    return closed && manifold && outward && !self_intersecting && degenerate_faces == 0;
   }
   std::string problem() const;  // "" when valid, else what is wrong, for messages
 };
@@ -30,7 +31,9 @@ SolidCheck check_solid(const TriMesh& mesh);
 
 // The union of solids. Parts whose bounding boxes are apart are gathered into one mesh without a
 // boolean (they cannot meet), so n disjoint parts cost one corefinement, not n. Throws SolverError
-// when CGAL cannot make a manifold result (for inputs that are not valid solids).
+// when CGAL fails or cannot make a manifold result (for inputs that are not valid solids; an
+// input that intersects itself may also keep corefinement from finishing: callers check the
+// pieces they build with check_solid first).
 TriMesh solid_union(std::span<const TriMesh> parts);
 // a minus b. Throws SolverError as solid_union.
 TriMesh solid_difference(const TriMesh& a, const TriMesh& b);
