@@ -278,12 +278,12 @@ TEST(Jig, SideClipsHoldASteepLoop) {
 // centre). The clip at the tip, its inner side narrowed, is the only one that can hold that
 // stretch, and with it no stretch is longer than the span; its solid is valid, and the centre
 // line stays on its groove's axis all round the bend.
-ClosedBSpline hairpin_loop(double half_gap) {
+ClosedBSpline hairpin_loop(double half_gap, double tip_x = 45.0) {
   // From the hairpin's root round a square and back, out along one leg, round the tip and back
   // along the other.
   const std::vector<Vec2> corners{{20.0, -half_gap}, {20.0, -30.0}, {-30.0, -30.0},
                                   {-30.0, 30.0},     {20.0, 30.0},  {20.0, half_gap},
-                                  {45.0, half_gap}};
+                                  {tip_x, half_gap}};
   std::vector<Vec2> pts;
   auto line = [&](const Vec2& a, const Vec2& b) {
     const int n = static_cast<int>(std::ceil((b - a).norm() / 0.5));
@@ -292,9 +292,9 @@ ClosedBSpline hairpin_loop(double half_gap) {
   for (size_t k = 0; k + 1 < corners.size(); ++k) line(corners[k], corners[k + 1]);
   for (int k = 0; k < 16; ++k) {
     const double a = M_PI / 2.0 - M_PI * k / 16.0;
-    pts.emplace_back(45.0 + half_gap * std::cos(a), half_gap * std::sin(a));
+    pts.emplace_back(tip_x + half_gap * std::cos(a), half_gap * std::sin(a));
   }
-  line({45.0, -half_gap}, {20.0, -half_gap});
+  line({tip_x, -half_gap}, {20.0, -half_gap});
   const int n = static_cast<int>(pts.size());
   Eigen::MatrixX3d P(n, 3);
   for (int i = 0; i < n; ++i) {
@@ -364,6 +364,62 @@ TEST(Jig, ANarrowedClipHoldsATightHairpin) {
           << d << " mm into the tip's grip";
     }
   }
+}
+
+// Three strands 4.6 mm apart for 80 mm, lying flat (a meander, closed round the outside): a clip
+// of the nominal section on the middle one comes within 2 mm of both others (4.6 - 2.11 - 0.81 =
+// 1.7 mm) and a side clip's arm would cross one, so the middle strand's clips are made thinner
+// on both sides, and it is held within the span with every clip clear of the other strands.
+ClosedBSpline meander(double gap) {
+  std::vector<Vec2> pts;
+  auto line = [&](const Vec2& a, const Vec2& b) {
+    const int n = static_cast<int>(std::ceil((b - a).norm() / 0.5));
+    for (int k = 0; k < n; ++k) pts.push_back(a + (b - a) * (static_cast<double>(k) / n));
+  };
+  auto turn = [&](const Vec2& centre, double from) {  // a half circle of radius gap / 2
+    for (int k = 0; k < 16; ++k) {
+      const double a = from + M_PI * k / 16.0;
+      pts.push_back(centre + 0.5 * gap * Vec2(std::cos(a), std::sin(a)));
+    }
+  };
+  line({-20.0, -gap}, {80.0, -gap});
+  turn({80.0, -0.5 * gap}, -M_PI / 2.0);
+  line({80.0, 0.0}, {0.0, 0.0});
+  turn({0.0, 0.5 * gap}, -M_PI / 2.0 - M_PI);  // round the left, from below to above
+  for (const std::pair<Vec2, Vec2>& ab :
+       std::vector<std::pair<Vec2, Vec2>>{{{0.0, gap}, {100.0, gap}},
+                                          {{100.0, gap}, {100.0, -30.0}},
+                                          {{100.0, -30.0}, {-20.0, -30.0}},
+                                          {{-20.0, -30.0}, {-20.0, -gap}}})
+    line(ab.first, ab.second);
+  const int n = static_cast<int>(pts.size());
+  Eigen::MatrixX3d P(n, 3);
+  for (int i = 0; i < n; ++i) {
+    Vec2 sum = Vec2::Zero();  // the corners rounded a little
+    for (int k = -1; k <= 1; ++k) sum += pts[((i + k) % n + n) % n];
+    const Vec2 q = sum / 3.0;
+    P.row(i) << q.x(), q.y(), 0.02 * q.x() + 0.01 * q.y();
+  }
+  return make_closed_bspline(P);
+}
+
+TEST(Jig, ClipsBetweenCloseStrandsAreNarrowed) {
+  const ClosedBSpline wire = meander(4.6);
+  JigOptions o;
+  const Jig jig = make_jig(wire, Vec3::UnitZ(), o);
+  ASSERT_FALSE(jig.supports.empty());
+  EXPECT_LE(jig.largest_span_mm, o.span()) << jig.supports.size() << " supports";
+  std::vector<Grip> grips;
+  std::vector<double> arcs;
+  int on_middle = 0;
+  for (const JigSupport& s : jig.supports) {
+    grips.push_back({s.grip_from_mm, s.grip_to_mm});
+    arcs.push_back(s.arc_mm);
+    EXPECT_GE(s.clearance_mm, o.post_clearance_mm);
+    on_middle += std::abs(s.point_mm.y()) < 1.0 && s.point_mm.x() > 5.0 && s.point_mm.x() < 75.0;
+  }
+  EXPECT_GE(on_middle, 1);
+  check_jig(jig.solid, wire, grips, arcs, o.wire_mm, o.clearance_mm, o.span(), o.post_clearance_mm);
 }
 
 // A plate larger than the bed is cut into labelled parts: each fits the bed and is one closed,

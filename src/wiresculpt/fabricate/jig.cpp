@@ -204,24 +204,28 @@ bool clip_fits(const WireSamples& w, int i, int reach, const Vec3& toward, doubl
   return true;
 }
 
-// The distance from q to the clip's section at sample j (a rectangle across the wire there).
+// The distance from q to the clip's body around sample j: its section there (a rectangle across
+// the wire) as a slab `thickness` thick along the wire.
 double section_distance(const WireSamples& w, int j, const Vec3& toward, const ClipShape& shape,
-                        const Vec3& q) {
+                        double thickness, const Vec3& q) {
   Vec3 open, side;
   clip_frame(w, j, toward, open, side);
   const Vec3 d = q - w.p[j];
   const double x = d.dot(side), y = d.dot(open), z = d.dot(w.tangent[j]);
   const double dx = std::max({0.0, x - shape.right, -shape.left - x});
   const double dy = std::max({0.0, y - shape.top, shape.bottom - y});
-  return std::sqrt(dx * dx + dy * dy + z * z);
+  const double dz = std::max(0.0, std::abs(z) - 0.5 * thickness);
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-// The smallest gap between the clip body at sample i (its sections at the samples it holds,
-// less half their spacing) and the wire beyond the grip. Where the wire leaves the body (within
+// The smallest gap between the clip body at sample i (its sections at the samples it holds, as
+// slabs as thick as their spacing) and the wire beyond the grip. Where the wire leaves the body (within
 // kCutterOver + the clearance + 1 mm of the grip's ends) it only has to move away from the body
-// at least half as fast as along a straight wire; wire that turns back there is -infinity.
+// at least half as fast as along a straight wire; wire that turns back there is -infinity. Where
+// the closest wire is beside the body, the side facing it is narrowed (down to the thinnest wall,
+// shape.min_side) until it clears, in up to three rounds.
 double body_clearance(const WireSamples& w, int i, double grip, const Vec3& toward,
-                      const ClipShape& shape, const JigOptions& o) {
+                      ClipShape& shape, const JigOptions& o) {
   const int n = static_cast<int>(w.p.size());
   const double spacing = w.length / n;
   const int held = static_cast<int>(std::floor(grip / spacing));
@@ -230,21 +234,36 @@ double body_clearance(const WireSamples& w, int i, double grip, const Vec3& towa
   const double body_reach =
       grip + std::hypot(std::max(shape.left, shape.right), std::max(-shape.bottom, shape.top));
   const double far = body_reach + shape.r_wire + o.post_clearance_mm + 1.0;
-  double clearance = INFINITY;
-  for (int j = 0; j < n; ++j) {
-    const double gap = cyclic_gap(w.s[j], w.s[i], w.length);
-    if (gap <= grip || (w.p[j] - w.p[i]).norm() > far) continue;
-    double d = INFINITY;
-    for (int k = -held; k <= held; ++k)
-      d = std::min(d, section_distance(w, ((i + k) % n + n) % n, toward, shape, w.p[j]));
-    d -= 0.5 * spacing;
-    if (gap <= grip + leaving) {
-      if (d < std::min(o.post_clearance_mm, 0.5 * (gap - grip))) return -INFINITY;
-    } else {
-      clearance = std::min(clearance, d - shape.r_wire);
+  for (int round = 0;; ++round) {
+    double clearance = INFINITY;
+    int worst_j = -1, worst_k = -1;
+    for (int j = 0; j < n; ++j) {
+      const double gap = cyclic_gap(w.s[j], w.s[i], w.length);
+      if (gap <= grip || (w.p[j] - w.p[i]).norm() > far) continue;
+      double d = INFINITY;
+      int nearest = i;
+      for (int k = -held; k <= held; ++k) {
+        const int at = ((i + k) % n + n) % n;
+        const double dk = section_distance(w, at, toward, shape, spacing, w.p[j]);
+        if (dk < d) d = dk, nearest = at;
+      }
+      if (gap <= grip + leaving) {
+        if (d < std::min(o.post_clearance_mm, 0.5 * (gap - grip))) return -INFINITY;
+      } else if (d - shape.r_wire < clearance) {
+        clearance = d - shape.r_wire, worst_j = j, worst_k = nearest;
+      }
     }
+    if (clearance >= o.post_clearance_mm || worst_j < 0 || round == 3) return clearance;
+    Vec3 open, side;
+    clip_frame(w, worst_k, toward, open, side);
+    const double x = (w.p[worst_j] - w.p[worst_k]).dot(side);
+    double& extent = x > 0.0 ? shape.right : shape.left;
+    if (std::abs(x) <= extent) return clearance;  // above, below or past the end: no help
+    const double narrowed =
+        std::max(shape.min_side(), extent - (o.post_clearance_mm - clearance + 0.05));
+    if (narrowed >= extent - 1e-6) return clearance;
+    extent = narrowed;
   }
-  return clearance;
 }
 
 void fill_support(Candidate& c, const WireSamples& w, int i, double height, double r_top,
@@ -276,7 +295,7 @@ Candidate evaluate_under(const WireSamples& w, int i, const Vec3& up, double pla
                       o.post_clearance_mm + 0.5;
   const int reach = static_cast<int>(std::ceil((grip + kCutterOver) / kSampleMm));
   if (!clip_fits(w, i, reach, up, kMaxSlope + 0.1, clip, o, c.shape, why)) return c;
-  const ClipShape& shape = c.shape;
+  ClipShape& shape = c.shape;
   const double top_depth = -shape.bottom / cos_a - kPostInClip;  // below the wire's centre
   const double height = p.dot(up) - top_depth - plate_top;       // above the plate
   const double r_top =
@@ -383,7 +402,7 @@ Candidate side_at(const WireSamples& w, int i, const Vec3& up, const Vec3& a, do
           clearance, point_segment_distance(w.p[j], arm_end, axis) - 1.2 * arm_half - clip.r_wire);
   }
   if (clearance < o.post_clearance_mm) return c;
-  clearance = std::min(clearance, body_clearance(w, i, c.grip, -a, clip, o));
+  clearance = std::min(clearance, body_clearance(w, i, c.grip, -a, c.shape, o));
   if (clearance < o.post_clearance_mm) return c;
   c.toward = -a;
   c.support.kind = JigSupportKind::Side;
