@@ -376,16 +376,17 @@ ClosedBSpline meander(double gap) {
     const int n = static_cast<int>(std::ceil((b - a).norm() / 0.5));
     for (int k = 0; k < n; ++k) pts.push_back(a + (b - a) * (static_cast<double>(k) / n));
   };
-  auto turn = [&](const Vec2& centre, double from) {  // a half circle of radius gap / 2
+  // A half circle of radius gap / 2 from the angle `from`, anticlockwise (+1) or clockwise (-1).
+  auto turn = [&](const Vec2& centre, double from, double way) {
     for (int k = 0; k < 16; ++k) {
-      const double a = from + M_PI * k / 16.0;
+      const double a = from + way * M_PI * k / 16.0;
       pts.push_back(centre + 0.5 * gap * Vec2(std::cos(a), std::sin(a)));
     }
   };
   line({-20.0, -gap}, {80.0, -gap});
-  turn({80.0, -0.5 * gap}, -M_PI / 2.0);
+  turn({80.0, -0.5 * gap}, -M_PI / 2.0, 1.0);  // round the right, from below to above
   line({80.0, 0.0}, {0.0, 0.0});
-  turn({0.0, 0.5 * gap}, -M_PI / 2.0 - M_PI);  // round the left, from below to above
+  turn({0.0, 0.5 * gap}, -M_PI / 2.0, -1.0);  // round the left, from below to above
   for (const std::pair<Vec2, Vec2>& ab :
        std::vector<std::pair<Vec2, Vec2>>{{{0.0, gap}, {100.0, gap}},
                                           {{100.0, gap}, {100.0, -30.0}},
@@ -420,6 +421,26 @@ TEST(Jig, ClipsBetweenCloseStrandsAreNarrowed) {
   }
   EXPECT_GE(on_middle, 1);
   check_jig(jig.solid, wire, grips, arcs, o.wire_mm, o.clearance_mm, o.span(), o.post_clearance_mm);
+
+  // 3.6 mm apart there is no room even for the thinnest wall: the middle strand is left
+  // unsupported, and the note says where and why.
+  const ClosedBSpline tight = meander(3.6);
+  const Jig crowded = make_jig(tight, Vec3::UnitZ(), o);
+  EXPECT_GT(crowded.largest_span_mm, 60.0);
+  ASSERT_FALSE(crowded.notes.empty());
+  EXPECT_NE(crowded.notes.front().find("comes within 3.6 mm of another strand"), std::string::npos)
+      << crowded.notes.front();
+  const double L = tight.length();
+  double middle = 0.0;  // the arc length at the middle strand's midpoint
+  for (double s = 0.0; s < L; s += 0.1) {
+    const Vec3 p = tight.evaluate(tight.parameter_at_length(s));
+    if (std::abs(p.x() - 40.0) < 0.1 && std::abs(p.y()) < 0.5) middle = s;
+  }
+  EXPECT_TRUE(in_stretch(middle, crowded.largest_span_from_mm, crowded.largest_span_to_mm, 0.0, L))
+      << middle << " not in " << crowded.largest_span_from_mm << " .. "
+      << crowded.largest_span_to_mm;
+  EXPECT_NEAR(std::fmod(crowded.largest_span_to_mm - crowded.largest_span_from_mm + L, L),
+              crowded.largest_span_mm, 1e-6);
 }
 
 // A plate larger than the bed is cut into labelled parts: each fits the bed and is one closed,

@@ -955,6 +955,44 @@ bool split_plate(Jig& jig, const std::vector<Held>& held, const Rect& plate, dou
 
 namespace {
 
+// What keeps clips off the longest unsupported stretch, for the note: the tightest bend in it
+// against the tightest a clip's section follows (clip_fits, sideways), and the nearest other
+// strand against the room a clip needs beside the wire.
+std::string span_note(const WireSamples& w, const ClipShape& clip, const JigOptions& o,
+                      const Jig& jig) {
+  const int n = static_cast<int>(w.p.size());
+  double radius = INFINITY, nearest = INFINITY;
+  const double from = jig.largest_span_from_mm, length = jig.largest_span_mm;
+  for (int i = 0; i < n; ++i) {
+    const double into = std::fmod(w.s[i] - from + w.length, w.length);
+    if (into <= 0.0 || into >= length) continue;
+    radius = std::min(radius, 1.0 / std::max(w.kappa[i], 1e-12));
+    for (int j = 0; j < n; ++j)
+      if (cyclic_gap(w.s[j], w.s[i], w.length) > 10.0)
+        nearest = std::min(nearest, (w.p[j] - w.p[i]).norm());
+  }
+  const double clip_radius = (clip.min_side() + 0.3) / 0.85;
+  const double room = clip.min_side() + clip.r_wire + o.post_clearance_mm;
+  std::string note = "the wire could not be supported every " + format_fixed(jig.span_limit_mm, 0) +
+                     " mm: the longest unsupported stretch is " + format_fixed(length, 0) +
+                     " mm, from " + format_fixed(from, 0) + " to " +
+                     format_fixed(jig.largest_span_to_mm, 0) + " mm along the wire";
+  std::vector<std::string> why;
+  if (radius < clip_radius)
+    why.push_back("bends to a radius of " + format_fixed(radius, 1) +
+                  " mm (a clip follows bends down to about " + format_fixed(clip_radius, 1) +
+                  " mm)");
+  if (nearest < room + 1.0)
+    why.push_back("comes within " + format_fixed(nearest, 1) +
+                  " mm of another strand (a clip needs about " + format_fixed(room, 1) +
+                  " mm beside the wire)");
+  if (why.empty())
+    return note + " (there the wire is too steep, bent or crowded for a post and clip)";
+  note += ": there it " + why[0];
+  if (why.size() > 1) note += " and " + why[1];
+  return note;
+}
+
 // A support's post (and arm) with its clip body, less its groove. Empty when a piece does not
 // check out as a solid or a boolean fails (a clip at a bend its sweep could not follow): the
 // support is then left out.
@@ -1027,12 +1065,16 @@ std::vector<int> choose_supports(const ClosedBSpline& wire, const WireSamples& w
   held.clear();
   for (int i : best) held.push_back(std::move(made.at(i)));
   jig.largest_span_mm = largest_gap(best, w);
+  for (size_t k = 0; k < best.size(); ++k) {
+    const int a = best[k], b = best[(k + 1) % best.size()];
+    const double d = w.s[b] - w.s[a] + (w.s[b] <= w.s[a] ? w.length : 0.0);
+    if (d >= jig.largest_span_mm - 1e-9) {
+      jig.largest_span_from_mm = w.s[a], jig.largest_span_to_mm = w.s[b];
+      break;
+    }
+  }
   if (jig.largest_span_mm > jig.span_limit_mm + 1e-9)
-    jig.notes.push_back(
-        "the wire could not be supported every " + format_fixed(jig.span_limit_mm, 0) +
-        " mm: the longest unsupported stretch is " + format_fixed(jig.largest_span_mm, 0) +
-        " mm (there the wire bends too tightly for a clip, or other parts of it leave no room "
-        "for a post and clip)");
+    jig.notes.push_back(span_note(w, clip, o, jig));
   return best;
 }
 

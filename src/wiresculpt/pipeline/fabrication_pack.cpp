@@ -178,6 +178,8 @@ nlohmann::json jig_json(const Jig& jig, const JigOptions& o) {
           {"bed_mm", o.bed_mm},
           {"fits_bed", jig.fits_bed},
           {"largest_unsupported_span_mm", jig.largest_span_mm},
+          {"largest_unsupported_from_mm", jig.largest_span_from_mm},
+          {"largest_unsupported_to_mm", jig.largest_span_to_mm},
           {"span_limit_mm", jig.span_limit_mm},
           {"groove_diameter_mm", jig.groove_diameter_mm},
           {"clearance_mm", o.clearance_mm},
@@ -444,6 +446,12 @@ nlohmann::json write_fabrication_pack(const ClosedBSpline& wire, const Fabricati
   std::optional<Jig> jig;
   if (params.jig) {
     jig = make_jig(f.wire_mm, up_vector(frame.up), jig_options, progress);
+    if (jig->largest_span_mm > jig->span_limit_mm && !f.tight_spots.empty() && !f.relaxed)
+      jig->notes.push_back(
+          "the wire has " + std::to_string(f.tight_spots.size()) + " tight spot" +
+          (f.tight_spots.size() > 1 ? "s" : "") +
+          " (bent tighter than the wire allows): relaxing them (relax-bends) usually lets clips "
+          "hold those stretches too");
     for (const std::string& note : jig->notes) progress.warn("jig: " + note);
     if (jig->supports.empty()) {
       r["jig"] = {{"made", false}, {"notes", jig->notes}};
