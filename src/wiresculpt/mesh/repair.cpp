@@ -17,8 +17,6 @@
 #include <limits>
 #include <numeric>
 #include <set>
-#include <unordered_map>
-#include <unordered_set>
 #include <utility>
 
 #include "wiresculpt/core/error.h"
@@ -44,6 +42,62 @@ struct CellHash {
   }
 };
 
+// A hash table from three 64-bit integers to a non-negative int, open addressing in flat arrays:
+// no allocation per entry (the node-based std::unordered_map and _set cost a fifth of repair on
+// million-face inputs in allocation alone). Sized once for `expected` entries, at most half full.
+class TripleMap {
+ public:
+  using Key = std::array<std::int64_t, 3>;
+  explicit TripleMap(std::size_t expected) {
+    std::size_t cap = 16;
+    while (cap < 2 * expected + 2) cap <<= 1;
+    keys_.resize(cap);
+    values_.assign(cap, -1);
+    mask_ = cap - 1;
+  }
+  // The value under `key`, or nullptr.
+  int* find(const Key& key) {
+    for (std::size_t h = slot(key);; h = (h + 1) & mask_) {
+      if (values_[h] < 0) return nullptr;
+      if (keys_[h] == key) return &values_[h];
+    }
+  }
+  // The value under `key` and false, or `value` newly stored under it and true.
+  std::pair<int*, bool> emplace(const Key& key, int value) {
+    if (2 * (size_ + 1) > keys_.size()) grow();
+    std::size_t h = slot(key);
+    for (; values_[h] >= 0; h = (h + 1) & mask_)
+      if (keys_[h] == key) return {&values_[h], false};
+    keys_[h] = key, values_[h] = value, ++size_;
+    return {&values_[h], true};
+  }
+
+ private:
+  std::size_t slot(const Key& key) const {
+    std::uint64_t x = CellHash{}(key);
+    x ^= x >> 33;
+    x *= 0xff51afd7ed558ccdull;
+    x ^= x >> 33;
+    return static_cast<std::size_t>(x) & mask_;
+  }
+  void grow() {
+    std::vector<Key> keys = std::move(keys_);
+    std::vector<int> values = std::move(values_);
+    keys_.assign(2 * keys.size(), Key{});
+    values_.assign(2 * keys.size(), -1);
+    mask_ = keys_.size() - 1;
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      if (values[i] >= 0) {
+        std::size_t h = slot(keys[i]);
+        while (values_[h] >= 0) h = (h + 1) & mask_;
+        keys_[h] = keys[i], values_[h] = values[i];
+      }
+  }
+  std::vector<Key> keys_;
+  std::vector<int> values_;
+  std::size_t mask_ = 0, size_ = 0;
+};
+
 // Welds vertices closer than `tol`: each vertex, in input order, joins the first earlier
 // representative within `tol` or becomes a representative itself. Representatives are kept in a
 // grid of cells kWeldCell times `tol` wide, so a vertex looks only in its own cell and, along
@@ -64,8 +118,7 @@ std::vector<int> weld_vertices(const Eigen::MatrixX3d& V, const std::vector<char
   const double cell_size = kWeldCell * tol;
   if (tol > 0.0 && extent / cell_size < 1e15) {
     // Per cell its first representative; per representative the next one in its cell.
-    std::unordered_map<std::array<std::int64_t, 3>, int, CellHash> first;
-    first.reserve(static_cast<std::size_t>(n));
+    TripleMap first(static_cast<std::size_t>(n));
     std::vector<int> next;
     const double tol2 = tol * tol;
     for (int i = 0; i < n; ++i) {
@@ -84,9 +137,9 @@ std::vector<int> weld_vertices(const Eigen::MatrixX3d& V, const std::vector<char
       for (int dx = lo[0]; dx <= hi[0]; ++dx) {
         for (int dy = lo[1]; dy <= hi[1]; ++dy) {
           for (int dz = lo[2]; dz <= hi[2]; ++dz) {
-            auto it = first.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
-            if (it == first.end()) continue;
-            for (int r = it->second; r >= 0; r = next[r]) {
+            const int* head = first.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
+            if (!head) continue;
+            for (int r = *head; r >= 0; r = next[r]) {
               if ((V.row(rep_vertex[r]).transpose() - p).squaredNorm() <= tol2) {
                 // The earliest representative within tol.
                 if (found < 0 || r < found) found = r;
@@ -98,15 +151,15 @@ std::vector<int> weld_vertices(const Eigen::MatrixX3d& V, const std::vector<char
       if (found < 0) {
         found = static_cast<int>(rep_vertex.size());
         rep_vertex.push_back(i);
-        auto [it, inserted] = first.emplace(cell, found);
-        next.push_back(inserted ? -1 : it->second);
-        if (!inserted) it->second = found;
+        auto [head, inserted] = first.emplace(cell, found);
+        next.push_back(inserted ? -1 : *head);
+        if (!inserted) *head = found;
       }
       rep_of[i] = found;
     }
   } else {
     // Exact coincidence only (tolerance 0, or a model reduced to one point).
-    std::unordered_map<std::array<std::int64_t, 3>, int, CellHash> exact;
+    TripleMap exact(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) {
       if (!use[i]) continue;
       std::array<std::int64_t, 3> key;
@@ -117,9 +170,9 @@ std::vector<int> weld_vertices(const Eigen::MatrixX3d& V, const std::vector<char
         std::memcpy(&bits, &x, sizeof bits);
         key[k] = bits;
       }
-      auto [it, inserted] = exact.emplace(key, static_cast<int>(rep_vertex.size()));
+      auto [rep, inserted] = exact.emplace(key, static_cast<int>(rep_vertex.size()));
       if (inserted) rep_vertex.push_back(i);
-      rep_of[i] = it->second;
+      rep_of[i] = *rep;
     }
   }
   *num_representatives = static_cast<int>(rep_vertex.size());
@@ -175,6 +228,7 @@ bool is_oriented_manifold(const std::vector<std::array<int, 3>>& faces, std::siz
   for (const auto& t : faces)
     for (int k = 0; k < 3; ++k) link[fill[t[k]]++] = {t[(k + 1) % 3], t[(k + 2) % 3]};
   std::vector<std::pair<int, int>> edges;
+  std::vector<int> targets;
   for (std::size_t v = 0; v < num_vertices; ++v) {
     edges.assign(link.begin() + offsets[v], link.begin() + offsets[v + 1]);
     const std::size_t n = edges.size();
@@ -185,7 +239,7 @@ bool is_oriented_manifold(const std::vector<std::array<int, 3>>& faces, std::siz
       return it != edges.end() && it->first == a ? it->second : -1;
     };
     // A path starts at the link vertex no edge points to; a cycle may start anywhere.
-    std::vector<int> targets(n);
+    targets.resize(n);
     for (std::size_t i = 0; i < n; ++i) targets[i] = edges[i].second;
     std::sort(targets.begin(), targets.end());
     int start = edges[0].first;
@@ -299,13 +353,12 @@ RepairResult repair_mesh(const TriMesh& mesh, const std::string& file, const Rep
 
   // --- 3. Duplicate faces: the same three vertices in any order or orientation; the first stays.
   {
-    std::unordered_set<std::array<std::int64_t, 3>, CellHash> seen;
-    seen.reserve(faces.size());
+    TripleMap seen(faces.size());
     std::size_t kept = 0;
     for (const auto& t : faces) {
       std::array<std::int64_t, 3> key{t[0], t[1], t[2]};
       std::sort(key.begin(), key.end());
-      if (seen.insert(key).second) faces[kept++] = t;
+      if (seen.emplace(key, 0).second) faces[kept++] = t;
     }
     record("removed duplicate faces", faces.size() - kept);
     faces.resize(kept);
