@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -39,6 +40,36 @@ const std::filesystem::path& generated_dir() {
 }
 
 Vec3 vec(const nlohmann::json& a) { return Vec3(a[0], a[1], a[2]); }
+
+// The same candidate and options give the same pack, file for file and byte for byte (the
+// PDF's creation date from SOURCE_DATE_EPOCH), jig included.
+TEST(CliFabricate, TheSamePackTwiceIsTheSameBytes) {
+  const char* before = std::getenv("SOURCE_DATE_EPOCH");
+  const std::string saved = before ? before : "";
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  std::vector<std::filesystem::path> packs;
+  for (int k = 0; k < 2; ++k) {
+    packs.push_back(test::temp_dir("fab_twice_" + std::to_string(k)));
+    const RunResult r = run_cli("fabricate " + quoted(generated_dir()) + " -o " +
+                                quoted(packs.back()) + " --size-mm 120 --progress none -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  if (before) {
+    setenv("SOURCE_DATE_EPOCH", saved.c_str(), 1);
+  } else {
+    unsetenv("SOURCE_DATE_EPOCH");
+  }
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(packs[0])) {
+    const std::filesystem::path other = packs[1] / e.path().filename();
+    ASSERT_TRUE(std::filesystem::exists(other)) << e.path().filename();
+    EXPECT_TRUE(slurp(e.path()) == slurp(other)) << e.path().filename() << " differs";
+    ++files;
+  }
+  EXPECT_GE(files, 15);
+  EXPECT_TRUE(std::filesystem::exists(packs[0] / "jig.stl"));
+  EXPECT_TRUE(std::filesystem::exists(packs[0] / "template.pdf"));
+}
 
 TEST(CliFabricate, PackIsCompleteAndTheBendListRebuildsTheWire) {
   const std::filesystem::path pack = test::temp_dir("fab_pack");

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "wiresculpt/core/error.h"
@@ -333,6 +335,32 @@ TEST(TemplateLayout, RefusesBadOptions) {
 
 // ---------------------------------------------------------------------------------------------
 // Files
+
+// With SOURCE_DATE_EPOCH set the PDF carries that date, so writing it again gives the same bytes
+// (without it, cairo stamps the current time to the second).
+TEST(TemplatePdf, SourceDateEpochMakesItReproducible) {
+  const auto dir = temp_dir();
+  const TemplateInput in = input_of_size(150.0);
+  const TemplateOptions o;
+  const char* before = std::getenv("SOURCE_DATE_EPOCH");
+  const std::string saved = before ? before : "";
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);  // 2023-11-14 22:13:20 UTC
+  write_template_pdf((dir / "a.pdf").string(), in, o);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  write_template_pdf((dir / "b.pdf").string(), in, o);
+  const std::string a = read_all(dir / "a.pdf"), b = read_all(dir / "b.pdf");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a.find("/CreationDate (D:20231114221320"), std::string::npos);
+  // A value that is not a number of seconds is ignored: the current year is stamped.
+  setenv("SOURCE_DATE_EPOCH", "soon", 1);
+  write_template_pdf((dir / "c.pdf").string(), in, o);
+  EXPECT_EQ(read_all(dir / "c.pdf").find("/CreationDate (D:2023"), std::string::npos);
+  if (before) {
+    setenv("SOURCE_DATE_EPOCH", saved.c_str(), 1);
+  } else {
+    unsetenv("SOURCE_DATE_EPOCH");
+  }
+}
 
 TEST(TemplatePdf, PagesHaveThePapersSizeAndTheLayoutsCount) {
   const auto dir = temp_dir();

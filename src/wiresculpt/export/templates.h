@@ -151,7 +151,8 @@ TemplateLayout plan_template(const TemplateInput& input, TemplateView view,
 // paper's size (1 mm = 72 / 25.4 pt). Its text is text, in an embedded subset of DejaVu Sans
 // (found through fontconfig), so it can be searched and copied. Made in memory and written
 // atomically (core/files.h); throws OutputError naming the path when cairo or the file system
-// fails.
+// fails. Its creation date is SOURCE_DATE_EPOCH when that is set (then the same input gives the
+// same bytes), else the current time.
 void write_template_pdf(const std::string& path, const TemplateInput& input,
                         const TemplateOptions& options = {});
 

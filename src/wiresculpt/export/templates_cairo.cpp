@@ -7,7 +7,11 @@
 #include <cairo-pdf.h>
 #include <cairo.h>
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -120,6 +124,31 @@ cairo_status_t append_to_string(void* closure, const unsigned char* data, unsign
   return CAIRO_STATUS_SUCCESS;
 }
 
+// With SOURCE_DATE_EPOCH (seconds since 1970, UTC) set and valid, the PDF's creation date
+// becomes that time, as the reproducible-builds convention asks (cairo does so itself only from
+// 1.17.6), so that the same wire gives the same bytes. The date cairo stamped,
+// "/CreationDate (D:YYYYMMDDHHmmSS", is overwritten in place with as many digits, so no offset in
+// the file moves (cairo 1.16 writes a date set through its metadata call without the "D:").
+void stamp_source_date(std::string& pdf) {
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  if (!epoch || !*epoch) return;
+  char* end = nullptr;
+  errno = 0;
+  const long long seconds = std::strtoll(epoch, &end, 10);
+  if (errno != 0 || *end != '\0' || seconds < 0) return;
+  const std::time_t t = static_cast<std::time_t>(seconds);
+  std::tm utc{};
+  if (!gmtime_r(&t, &utc)) return;
+  char digits[32];
+  if (std::strftime(digits, sizeof digits, "%Y%m%d%H%M%S", &utc) != 14) return;
+  const std::string key = "/CreationDate (D:";
+  const std::size_t at = pdf.find(key);
+  if (at == std::string::npos || at + key.size() + 14 > pdf.size()) return;
+  for (int k = 0; k < 14; ++k)
+    if (!std::isdigit(static_cast<unsigned char>(pdf[at + key.size() + k]))) return;
+  pdf.replace(at + key.size(), 14, digits);
+}
+
 void check(cairo_status_t status, const std::string& path) {
   if (status != CAIRO_STATUS_SUCCESS)
     throw OutputError(path, std::string("cairo: ") + cairo_status_to_string(status));
@@ -155,6 +184,7 @@ void write_template_pdf(const std::string& path, const TemplateInput& input,
   cairo_surface_finish(surface.get());
   check(cairo_surface_status(surface.get()), path);
   surface.reset();
+  stamp_source_date(pdf);
   write_file_atomically(path, pdf);
 }
 
