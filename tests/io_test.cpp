@@ -406,11 +406,20 @@ TEST(MeshIo, StlBinaryStartingWithSolidAndAscii) {
   const ReadResult r =
       read_string(binary_stl(m, "solid looks like ascii but is binary"), MeshFormat::kStl);
   ASSERT_EQ(r.mesh.num_faces(), 8);
-  ASSERT_EQ(r.mesh.num_vertices(), 24);  // three per triangle, not welded
+  // The 24 corners are the octahedron's 6 vertices: corners with the same bits are one vertex,
+  // numbered in the order they first appear.
+  ASSERT_EQ(r.mesh.num_vertices(), 6);
+  std::vector<int> seen(6, -1);
+  int next = 0;
   for (int f = 0; f < 8; ++f) {
     for (int c = 0; c < 3; ++c) {
-      EXPECT_EQ(r.mesh.F(f, c), 3 * f + c);
-      EXPECT_LE((r.mesh.V.row(3 * f + c) - m.V.row(m.F(f, c))).cwiseAbs().maxCoeff(), 1e-7);
+      const int v = r.mesh.F(f, c), original = m.F(f, c);
+      if (seen[original] < 0) {
+        EXPECT_EQ(v, next++);
+        seen[original] = v;
+      }
+      EXPECT_EQ(v, seen[original]);
+      EXPECT_LE((r.mesh.V.row(v) - m.V.row(original)).cwiseAbs().maxCoeff(), 1e-7);
     }
   }
   const std::string ascii =
@@ -422,9 +431,10 @@ TEST(MeshIo, StlBinaryStartingWithSolidAndAscii) {
       "endsolid test\n";
   const ReadResult a = read_string(ascii, MeshFormat::kStl);
   EXPECT_EQ(a.mesh.num_faces(), 2);
-  EXPECT_EQ(a.mesh.num_vertices(), 6);
+  EXPECT_EQ(a.mesh.num_vertices(), 4);  // the shared corners (1 0 0) and (0 1 0) once each
   EXPECT_EQ(a.polygons_read, 2u);
-  EXPECT_EQ(a.mesh.V.row(4), Eigen::RowVector3d(1, 1, 0));
+  EXPECT_EQ(a.mesh.V.row(3), Eigen::RowVector3d(1, 1, 0));
+  EXPECT_EQ(a.mesh.F.row(1), Eigen::RowVector3i(1, 3, 2));
 }
 
 TEST(MeshIo, StlRefusals) {

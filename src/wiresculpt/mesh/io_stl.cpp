@@ -1,19 +1,42 @@
-// STL, ASCII and binary. STL stores every triangle with its own three corners, so the reader
-// returns 3 vertices per triangle; repair welds coincident vertices afterwards.
+// STL, ASCII and binary. STL stores every triangle with its own three corners; the reader makes
+// corners with bitwise equal coordinates one vertex (about a sixth of the corners for a closed
+// mesh), so the mesh comes out indexed and repair welds only what is near but not equal.
 //
 // Binary or ASCII is decided by content, not by the leading "solid": many binary exporters begin
 // their 80-byte header with "solid" too. A file whose size is exactly 84 + 50 n bytes, n being
 // the triangle count at byte 80, is binary; otherwise a file starting with "solid", holding only
 // text and containing "facet" or "endsolid" is ASCII; other text is refused as not STL, and
 // anything else is taken as binary and checked against that size (truncated: byte offset).
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
+#include "wiresculpt/core/triple_map.h"
 #include "wiresculpt/mesh/io_formats.h"
 
 namespace ws::io_detail {
 
 namespace {
+
+// The vertex of each corner: a corner whose coordinates equal an earlier one's bit for bit is
+// that vertex again.
+class Corners {
+ public:
+  Corners(MeshBuilder& out, std::size_t expected) : out_(out), index_(expected) {}
+  int add(double x, double y, double z) {
+    const double c[3] = {x, y, z};
+    TripleMap::Key key;
+    for (int k = 0; k < 3; ++k) std::memcpy(&key[k], &c[k], sizeof(double));
+    const auto [vertex, added] = index_.emplace(key, static_cast<int>(out_.num_vertices()));
+    if (added) out_.add_vertex(x, y, z);
+    return *vertex;
+  }
+
+ private:
+  MeshBuilder& out_;
+  TripleMap index_;
+};
 
 constexpr std::uint64_t kHeaderBytes = 84;
 constexpr std::uint64_t kFacetBytes = 50;
@@ -47,21 +70,22 @@ void read_binary(const ReadContext& ctx, MeshBuilder& out) {
   ctx.check_face_budget(n, where);
   if (3 * n > std::uint64_t(std::numeric_limits<int>::max()))
     ctx.fail_at_byte(80, "too many triangles");
-  out.xyz.reserve(9 * n);
+  out.xyz.reserve(3 * (n / 2 + 16));  // a closed mesh has about half as many vertices as faces
   out.tri.reserve(n);
+  Corners corners(out, n / 2 + 16);
   for (std::uint64_t t = 0; t < n; ++t) {
     const std::uint64_t at = kHeaderBytes + kFacetBytes * t;
     const char* p = d.data() + at + 12;  // skip the stored normal
+    std::array<int, 3> v;
     for (int c = 0; c < 3; ++c) {
       const double x = load_f32_le(p), y = load_f32_le(p + 4), z = load_f32_le(p + 8);
       if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
         ctx.fail_at_byte(at, "triangle " + std::to_string(t) + " has a NaN or infinite coordinate");
       }
-      out.add_vertex(x, y, z);
+      v[c] = corners.add(x, y, z);
       p += 12;
     }
-    const int v = static_cast<int>(3 * t);
-    out.tri.push_back({v, v + 1, v + 2});
+    out.tri.push_back(v);
   }
   out.polygons = n;
 }
@@ -84,6 +108,7 @@ void read_ascii(const ReadContext& ctx, MeshBuilder& out) {
     return v;
   };
   std::vector<int> corners;
+  Corners vertices(out, 1024);
   std::uint64_t triangles = 0;
   while (tokens.next(tok)) {
     if (tok == "solid" || tok == "endsolid") {
@@ -109,8 +134,7 @@ void read_ascii(const ReadContext& ctx, MeshBuilder& out) {
       if (out.num_vertices() >= std::size_t(std::numeric_limits<int>::max())) {
         ctx.fail_at_line(tokens.line(), "too many vertices");
       }
-      corners.push_back(static_cast<int>(out.num_vertices()));
-      out.add_vertex(x, y, z);
+      corners.push_back(vertices.add(x, y, z));
     }
     const std::uint64_t facet_line = tokens.line();
     if (corners.size() < 3) ctx.fail_at_line(facet_line, "facet with fewer than 3 vertices");

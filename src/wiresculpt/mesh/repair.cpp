@@ -20,6 +20,7 @@
 #include <utility>
 
 #include "wiresculpt/core/error.h"
+#include "wiresculpt/core/triple_map.h"
 
 namespace ws {
 
@@ -30,73 +31,6 @@ using Point = Kernel::Point_3;
 using SurfaceMesh = CGAL::Surface_mesh<Point>;
 using VertexIndex = SurfaceMesh::Vertex_index;
 namespace PMP = CGAL::Polygon_mesh_processing;
-
-// Mixes three 64-bit cell coordinates into one hash.
-struct CellHash {
-  std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
-    std::uint64_t h = 1469598103934665603ull;
-    for (std::int64_t x : c) {
-      h ^= static_cast<std::uint64_t>(x) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-    }
-    return static_cast<std::size_t>(h);
-  }
-};
-
-// A hash table from three 64-bit integers to a non-negative int, open addressing in flat arrays:
-// no allocation per entry (the node-based std::unordered_map and _set cost a fifth of repair on
-// million-face inputs in allocation alone). Sized once for `expected` entries, at most half full.
-class TripleMap {
- public:
-  using Key = std::array<std::int64_t, 3>;
-  explicit TripleMap(std::size_t expected) {
-    std::size_t cap = 16;
-    while (cap < 2 * expected + 2) cap <<= 1;
-    keys_.resize(cap);
-    values_.assign(cap, -1);
-    mask_ = cap - 1;
-  }
-  // The value under `key`, or nullptr.
-  int* find(const Key& key) {
-    for (std::size_t h = slot(key);; h = (h + 1) & mask_) {
-      if (values_[h] < 0) return nullptr;
-      if (keys_[h] == key) return &values_[h];
-    }
-  }
-  // The value under `key` and false, or `value` newly stored under it and true.
-  std::pair<int*, bool> emplace(const Key& key, int value) {
-    if (2 * (size_ + 1) > keys_.size()) grow();
-    std::size_t h = slot(key);
-    for (; values_[h] >= 0; h = (h + 1) & mask_)
-      if (keys_[h] == key) return {&values_[h], false};
-    keys_[h] = key, values_[h] = value, ++size_;
-    return {&values_[h], true};
-  }
-
- private:
-  std::size_t slot(const Key& key) const {
-    std::uint64_t x = CellHash{}(key);
-    x ^= x >> 33;
-    x *= 0xff51afd7ed558ccdull;
-    x ^= x >> 33;
-    return static_cast<std::size_t>(x) & mask_;
-  }
-  void grow() {
-    std::vector<Key> keys = std::move(keys_);
-    std::vector<int> values = std::move(values_);
-    keys_.assign(2 * keys.size(), Key{});
-    values_.assign(2 * keys.size(), -1);
-    mask_ = keys_.size() - 1;
-    for (std::size_t i = 0; i < keys.size(); ++i)
-      if (values[i] >= 0) {
-        std::size_t h = slot(keys[i]);
-        while (values_[h] >= 0) h = (h + 1) & mask_;
-        keys_[h] = keys[i], values_[h] = values[i];
-      }
-  }
-  std::vector<Key> keys_;
-  std::vector<int> values_;
-  std::size_t mask_ = 0, size_ = 0;
-};
 
 // Welds vertices closer than `tol`: each vertex, in input order, joins the first earlier
 // representative within `tol` or becomes a representative itself. Representatives are kept in a
@@ -118,7 +52,7 @@ std::vector<int> weld_vertices(const Eigen::MatrixX3d& V, const std::vector<char
   const double cell_size = kWeldCell * tol;
   if (tol > 0.0 && extent / cell_size < 1e15) {
     // Per cell its first representative; per representative the next one in its cell.
-    TripleMap first(static_cast<std::size_t>(n));
+    TripleMap first(static_cast<std::size_t>(n) / 8 + 1024);  // grows as cells fill
     std::vector<int> next;
     const double tol2 = tol * tol;
     for (int i = 0; i < n; ++i) {
@@ -159,7 +93,7 @@ std::vector<int> weld_vertices(const Eigen::MatrixX3d& V, const std::vector<char
     }
   } else {
     // Exact coincidence only (tolerance 0, or a model reduced to one point).
-    TripleMap exact(static_cast<std::size_t>(n));
+    TripleMap exact(static_cast<std::size_t>(n) / 8 + 1024);
     for (int i = 0; i < n; ++i) {
       if (!use[i]) continue;
       std::array<std::int64_t, 3> key;
