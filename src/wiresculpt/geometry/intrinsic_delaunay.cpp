@@ -25,7 +25,8 @@ double heron_area(double a, double b, double c) {
 // Cotangent of the angle opposite side c in the triangle with sides a, b, c (area floored as in
 // the cotan Laplacian, face_frames.h, so that it is always finite).
 double cot_opposite(double a, double b, double c) {
-  const double area = std::max(heron_area(a, b, c), detail::kMinAreaRatio * (a * a + b * b + c * c));
+  const double area =
+      std::max(heron_area(a, b, c), detail::kMinAreaRatio * (a * a + b * b + c * c));
   if (!(area > 0.0)) return 0.0;
   return (a * a + b * b - c * c) / (4.0 * area);
 }
@@ -39,40 +40,30 @@ void check_mesh(const TriMesh& mesh) {
   for (int f = 0; f < mesh.num_faces(); ++f)
     for (int k = 0; k < 3; ++k)
       if (mesh.F(f, k) < 0 || mesh.F(f, k) >= nv)
-        throw InputError("<mesh>", "face " + std::to_string(f) + " has a vertex index out of range");
+        throw InputError("<mesh>",
+                         "face " + std::to_string(f) + " has a vertex index out of range");
 }
 
 // Twins of the half-edges (3 f + k: corner k to corner k + 1): the pairs of opposite half-edges
 // of an undirected edge used by exactly two faces; -1 otherwise. `uses` counts the faces on each
-// half-edge's undirected edge.
+// half-edge's undirected edge. From the mesh's edge adjacency (mesh/tri_mesh.h).
 void match_twins(const TriMesh& mesh, Eigen::MatrixX3i& twin, std::vector<int>& uses) {
+  const EdgeTopology topo(mesh);
   const int nf = mesh.num_faces();
-  std::vector<std::tuple<int, int, int>> keys;  // (low, high, half-edge)
-  keys.reserve(3 * static_cast<std::size_t>(nf));
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh.F(f, k), b = mesh.F(f, next(k));
-      keys.emplace_back(std::min(a, b), std::max(a, b), 3 * f + k);
-    }
-  std::sort(keys.begin(), keys.end());
   twin.setConstant(nf, 3, -1);
   uses.assign(3 * static_cast<std::size_t>(nf), 0);
-  for (std::size_t i = 0; i < keys.size();) {
-    std::size_t j = i;
-    while (j < keys.size() && std::get<0>(keys[j]) == std::get<0>(keys[i]) &&
-           std::get<1>(keys[j]) == std::get<1>(keys[i]))
-      ++j;
-    for (std::size_t p = i; p < j; ++p) uses[std::get<2>(keys[p])] = static_cast<int>(j - i);
-    if (j - i == 2 && std::get<0>(keys[i]) != std::get<1>(keys[i])) {
-      const int h0 = std::get<2>(keys[i]), h1 = std::get<2>(keys[i + 1]);
-      // Opposite directions (a consistently oriented pair) and two distinct faces.
-      if (mesh.F(h0 / 3, h0 % 3) != mesh.F(h1 / 3, h1 % 3) && h0 / 3 != h1 / 3) {
-        twin(h0 / 3, h0 % 3) = h1;
-        twin(h1 / 3, h1 % 3) = h0;
-      }
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int e = topo.face_edges[f][prev(k)];  // the edge opposite corner k + 2
+      uses[3 * f + k] = topo.edge_face_count[e];
+      if (topo.edge_face_count[e] != 2 || topo.edges[e][0] == topo.edges[e][1]) continue;
+      const int g = topo.edge_faces[e][0] == f ? topo.edge_faces[e][1] : topo.edge_faces[e][0];
+      if (g == f) continue;
+      // The twin runs the other way (a consistently oriented pair).
+      for (int m = 0; m < 3; ++m)
+        if (topo.face_edges[g][prev(m)] == e && mesh.F(g, m) != mesh.F(f, k))
+          twin(f, k) = 3 * g + m;
     }
-    i = j;
-  }
 }
 
 struct Flipper {
@@ -97,8 +88,8 @@ struct Flipper {
     const int g = T(h);
     const int f = h / 3, k = h % 3, gf = g / 3, m = g % 3;
     const int a = F(h), b = F(he(f, next(k))), c = F(he(f, prev(k))), d = F(he(gf, prev(m)));
-    const int F1 = he(f, next(k)), F2 = he(f, prev(k));     // b->c, c->a
-    const int G1 = he(gf, next(m)), G2 = he(gf, prev(m));   // a->d, d->b
+    const int F1 = he(f, next(k)), F2 = he(f, prev(k));    // b->c, c->a
+    const int G1 = he(gf, next(m)), G2 = he(gf, prev(m));  // a->d, d->b
     const double lab = L(h), lbc = L(F1), lca = L(F2), lad = L(G1), ldb = L(G2);
     if (!(lab > 0.0)) return false;
     // Lay the quad out in the plane: a at the origin, b on the x axis, c above, d below.
@@ -171,8 +162,8 @@ IntrinsicTriangulation intrinsic_delaunay(const TriMesh& mesh, const IntrinsicOp
     double delta = 0.0;
     for (int f = 0; f < nf; ++f)
       for (int k = 0; k < 3; ++k)
-        delta = std::max(delta, margin - (t.length(f, next(k)) + t.length(f, prev(k)) -
-                                          t.length(f, k)));
+        delta = std::max(delta,
+                         margin - (t.length(f, next(k)) + t.length(f, prev(k)) - t.length(f, k)));
     t.mollify_delta = delta;
     if (delta > 0.0) t.length.array() += delta;
   }
