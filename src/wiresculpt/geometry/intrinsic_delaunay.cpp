@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <tuple>
 
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/geometry/face_frames.h"
