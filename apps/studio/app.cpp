@@ -5,9 +5,9 @@
 
 #include <GL/glcorearb.h>
 #include <GLFW/glfw3.h>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <chrono>
@@ -138,14 +138,14 @@ struct Window : ViewportHooks {
         const Vec3 q = s.row(i).transpose();
         const Vec2 px = to_screen(m, q);
         const auto hit = surface_at(*p, px.x(), px.y());
-        const bool visible =
-            hit && (q - m.eye).norm() - (*hit - m.eye).norm() < 3.0 * radius;
+        const bool visible = hit && (q - m.eye).norm() - (*hit - m.eye).norm() < 3.0 * radius;
         pts.push_back({px.x(), px.y(), visible});
       }
     }
     glfwSwapBuffers(glfw);
-    write_file_atomically(file, nlohmann::json({{"width", fb_w()}, {"height", fb_h()},
-                                                {"points", pts}}).dump() + "\n");
+    write_file_atomically(
+        file,
+        nlohmann::json({{"width", fb_w()}, {"height", fb_h()}, {"points", pts}}).dump() + "\n");
   }
 
   // --- Frames.
@@ -192,8 +192,8 @@ struct Window : ViewportHooks {
         const FabricateOptions o = fp.resolve(up);
         const Eigen::MatrixX3d& s = p.snapshot->edited->candidate.samples;
         const Vec3 ext = (s.colwise().maxCoeff() - s.colwise().minCoeff()).transpose();
-        const double size =
-            o.size.kind == SizeSpec::Kind::kHeight ? ext.dot(o.size.up.normalized()) : ext.maxCoeff();
+        const double size = o.size.kind == SizeSpec::Kind::kHeight ? ext.dot(o.size.up.normalized())
+                                                                   : ext.maxCoeff();
         if (size > 0) return 0.5 * o.wire_mm / (o.size.mm / size);
       } catch (const Error&) {
       }
@@ -340,9 +340,8 @@ struct Window : ViewportHooks {
         const int k = piece_near(p, mx, my);
         if (k < 0) return false;
         const bool lock = tool == Tool::kLock;
-        submit(lock ? "lock" : "unlock", [this, k, lock](const Progress&) {
-          lock ? studio.lock({k}) : studio.unlock({k});
-        });
+        submit(lock ? "lock" : "unlock",
+               [this, k, lock](const Progress&) { lock ? studio.lock({k}) : studio.unlock({k}); });
         return true;
       }
     }
@@ -375,7 +374,8 @@ struct Window : ViewportHooks {
       bool changed = false;
       if (value.is_null()) {
         bool on = false;
-        if (ImGui::Checkbox(("auto " + key).c_str(), &on) && on) out = e["default"].is_null() ? nlohmann::json(lo > -1e299 ? lo : 0.0) : e["default"];
+        if (ImGui::Checkbox(("auto " + key).c_str(), &on) && on)
+          out = e["default"].is_null() ? nlohmann::json(lo > -1e299 ? lo : 0.0) : e["default"];
       } else {
         if (has_min && has_max && hi - lo <= 1000.0) {
           changed = ImGui::SliderScalar(key.c_str(), ImGuiDataType_Double, &v, &lo, &hi, "%.4g");
@@ -432,8 +432,8 @@ struct Window : ViewportHooks {
           while (start <= buf.size()) {
             // "AZ,EL" views hold a comma: split on ", " only.
             const std::size_t comma = buf.find(", ", start);
-            std::string part = buf.substr(start, comma == std::string::npos ? std::string::npos
-                                                                            : comma - start);
+            std::string part =
+                buf.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
             while (!part.empty() && part.front() == ' ') part.erase(part.begin());
             if (!part.empty()) a.push_back(part);
             if (comma == std::string::npos) break;
@@ -527,7 +527,8 @@ struct Window : ViewportHooks {
       ImGui::TextWrapped("%s", e->c_str());
       ImGui::PopStyleColor();
     } else {
-      ImGui::TextDisabled("%s", p.stale.empty() ? "ready" : "ready (not generated with these parameters yet)");
+      ImGui::TextDisabled(
+          "%s", p.stale.empty() ? "ready" : "ready (not generated with these parameters yet)");
     }
     ImGui::Separator();
   }
@@ -536,7 +537,8 @@ struct Window : ViewportHooks {
     ImGui::TextWrapped("%s", p.model_file.empty() ? "No model: open one or drop a file here"
                                                   : p.model_file.string().c_str());
     if (p.snapshot && p.snapshot->model)
-      ImGui::Text("working mesh %d vertices, %d faces", p.snapshot->model->working.mesh.num_vertices(),
+      ImGui::Text("working mesh %d vertices, %d faces",
+                  p.snapshot->model->working.mesh.num_vertices(),
                   p.snapshot->model->working.mesh.num_faces());
     if (ImGui::Button("Open...")) {
       show_open = true;
@@ -574,8 +576,9 @@ struct Window : ViewportHooks {
     std::error_code ec;
     std::vector<std::filesystem::directory_entry> entries;
     for (const auto& e : std::filesystem::directory_iterator(browse_dir, ec)) entries.push_back(e);
-    std::sort(entries.begin(), entries.end(),
-              [](const auto& a, const auto& b) { return a.path().filename() < b.path().filename(); });
+    std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+      return a.path().filename() < b.path().filename();
+    });
     for (const auto& e : entries) {
       const std::string name = e.path().filename().string();
       if (name.empty() || name[0] == '.') continue;
@@ -639,7 +642,8 @@ struct Window : ViewportHooks {
       for (const auto& v : p.collected_views) s += (s.empty() ? "" : "; ") + v.name;
       ImGui::TextWrapped("collected: %s", s.c_str());
     }
-    if (p.params.contains("view")) ImGui::TextDisabled("designed from: %s", p.params["view"].dump().c_str());
+    if (p.params.contains("view"))
+      ImGui::TextDisabled("designed from: %s", p.params["view"].dump().c_str());
   }
 
   void candidates_panel(const Published& p) {
@@ -661,10 +665,12 @@ struct Window : ViewportHooks {
       const bool chosen = static_cast<int>(i) + 1 == p.selected;
       ImGui::PushID(static_cast<int>(i));
       if (ImGui::InvisibleButton("thumb", ImVec2(tw, th)))
-        submit("select", [this, r = static_cast<int>(i) + 1](const Progress&) { studio.select(r); });
+        submit("select",
+               [this, r = static_cast<int>(i) + 1](const Progress&) { studio.select(r); });
       ImGui::PopID();
       ImDrawList* dl = ImGui::GetWindowDrawList();
-      dl->AddRectFilled(o, ImVec2(o.x + tw, o.y + th), chosen ? IM_COL32(70, 60, 40, 255) : IM_COL32(40, 42, 48, 255));
+      dl->AddRectFilled(o, ImVec2(o.x + tw, o.y + th),
+                        chosen ? IM_COL32(70, 60, 40, 255) : IM_COL32(40, 42, 48, 255));
       // The wire seen from the camera, fitted into the thumbnail.
       const Eigen::MatrixX3d& s = c.samples;
       std::vector<ImVec2> pts;
@@ -677,12 +683,16 @@ struct Window : ViewportHooks {
         pts.emplace_back(x, y);
         x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
       }
-      const float sc = std::min((tw - 8) / std::max(x1 - x0, 1e-9f), (th - 8) / std::max(y1 - y0, 1e-9f));
+      const float sc =
+          std::min((tw - 8) / std::max(x1 - x0, 1e-9f), (th - 8) / std::max(y1 - y0, 1e-9f));
       for (ImVec2& q : pts)
         q = ImVec2(o.x + 4 + (q.x - x0) * sc + (tw - 8 - (x1 - x0) * sc) / 2,
                    o.y + 4 + (q.y - y0) * sc + (th - 8 - (y1 - y0) * sc) / 2);
-      if (!pts.empty()) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), IM_COL32(242, 115, 20, 255), ImDrawFlags_Closed, 1.5f);
-      dl->AddText(ImVec2(o.x + 3, o.y + 2), IM_COL32(220, 220, 220, 255), std::to_string(i + 1).c_str());
+      if (!pts.empty())
+        dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), IM_COL32(242, 115, 20, 255),
+                        ImDrawFlags_Closed, 1.5f);
+      dl->AddText(ImVec2(o.x + 3, o.y + 2), IM_COL32(220, 220, 220, 255),
+                  std::to_string(i + 1).c_str());
       ImGui::Text("E %.3g cov %.0f%%", c.energy.E, 100.0 * c.metrics.feature_coverage);
       ImGui::Text("L %.4g", c.metrics.wire_length);
       ImGui::EndGroup();
@@ -721,7 +731,8 @@ struct Window : ViewportHooks {
     ImGui::EndDisabled();
     ImGui::SameLine();
     ImGui::BeginDisabled(!p.can_redo);
-    if (ImGui::Button("Redo (Ctrl+Shift+Z)")) submit("redo", [this](const Progress&) { studio.redo(); });
+    if (ImGui::Button("Redo (Ctrl+Shift+Z)"))
+      submit("redo", [this](const Progress&) { studio.redo(); });
     ImGui::EndDisabled();
     ImGui::Text("markers: %zu tight spots, %zu contacts", p.markers.tight_spots.size(),
                 p.markers.contacts.size());
@@ -771,7 +782,8 @@ int run_app(const AppOptions& options) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  GLFWwindow* glfw = glfwCreateWindow(options.width, options.height, "WireSculpt Studio", nullptr, nullptr);
+  GLFWwindow* glfw =
+      glfwCreateWindow(options.width, options.height, "WireSculpt Studio", nullptr, nullptr);
   if (!glfw) {
     std::fputs("wiresculpt-studio: error: cannot make an OpenGL 3.3 window\n", stderr);
     glfwTerminate();
@@ -837,6 +849,54 @@ int run_app(const AppOptions& options) {
               w->open_panels = a["panels"].get<std::vector<std::string>>();
               w->frame();
               w->open_panels.reset();
+            } else if (key == "keys") {
+              // A key chord as the keyboard sends it ("ctrl+z", "ctrl+shift+z"): the presses and
+              // releases go through the same callback GLFW calls, then frames are drawn, so the
+              // viewport's shortcuts run exactly as for a real key press.
+              const std::string chord = a["keys"].is_string() ? a["keys"].get<std::string>() : "";
+              std::vector<int> keys;
+              std::size_t from = 0;
+              for (;;) {
+                const std::size_t plus = chord.find('+', from);
+                const std::string name = chord.substr(from, plus - from);
+                keys.push_back(name == "ctrl"    ? GLFW_KEY_LEFT_CONTROL
+                               : name == "shift" ? GLFW_KEY_LEFT_SHIFT
+                               : name.size() == 1 && name[0] >= 'a' && name[0] <= 'z'
+                                   ? GLFW_KEY_A + (name[0] - 'a')
+                                   : -1);
+                if (keys.back() < 0)
+                  throw OptionError("keys", "keys: unknown key \"" + name + "\" in \"" + chord +
+                                                "\" (ctrl, shift, a-z joined by +)");
+                if (plus == std::string::npos) break;
+                from = plus + 1;
+              }
+              int mods = 0;
+              for (int k : keys) {
+                ImGui_ImplGlfw_KeyCallback(w->glfw, k, 0, GLFW_PRESS, mods);
+                mods |= k == GLFW_KEY_LEFT_CONTROL ? GLFW_MOD_CONTROL
+                        : k == GLFW_KEY_LEFT_SHIFT ? GLFW_MOD_SHIFT
+                                                   : 0;
+              }
+              w->frame();
+              for (auto k = keys.rbegin(); k != keys.rend(); ++k)
+                ImGui_ImplGlfw_KeyCallback(w->glfw, *k, 0, GLFW_RELEASE, mods);
+              w->frame();
+              wait();
+              if (auto e = w->worker.last_error()) throw OptionError("keys", *e);
+            } else if (key == "drop") {
+              // Files dropped on the window, through the callback GLFW calls for a drop.
+              const nlohmann::json& v = a["drop"];
+              if (!v.is_array() || v.empty() ||
+                  !std::all_of(v.begin(), v.end(), [](const auto& x) { return x.is_string(); }))
+                throw OptionError("drop", "drop needs a list of file paths");
+              std::vector<std::string> paths;
+              for (const auto& x : v) paths.push_back(x.get<std::string>());
+              std::vector<const char*> c_paths;
+              for (const std::string& path : paths) c_paths.push_back(path.c_str());
+              drop_callback(w->glfw, static_cast<int>(c_paths.size()), c_paths.data());
+              w->frame();
+              wait();
+              if (auto e = w->worker.last_error()) throw OptionError("drop", *e);
             } else if (key == "click") {
               // A click of the chosen tool at window pixel [x, y] (x right, y down), picked on
               // the frame drawn now, exactly as the mouse's click is.
@@ -848,8 +908,8 @@ int run_app(const AppOptions& options) {
                   w->click(*w->studio.published(), v[0].get<double>(), v[1].get<double>());
               glfwSwapBuffers(w->glfw);
               if (!acted && w->tool != Tool::kOrbit)
-                throw OptionError("click", "nothing to " + std::string(tool_name(w->tool)) +
-                                               " at that pixel");
+                throw OptionError(
+                    "click", "nothing to " + std::string(tool_name(w->tool)) + " at that pixel");
               wait();
               if (auto e = w->worker.last_error()) throw OptionError("click", *e);
             } else if (key == "drag_wire") {
@@ -924,15 +984,18 @@ int run_app(const AppOptions& options) {
       try {
         w->screenshot(options.screenshot);
       } catch (...) {
-        std::fprintf(stderr, "wiresculpt-studio: %s\n", describe_error(std::current_exception()).c_str());
+        std::fprintf(stderr, "wiresculpt-studio: %s\n",
+                     describe_error(std::current_exception()).c_str());
         code = 2;
       }
     }
     if (code == 0 && !options.frame_times.empty()) {
       try {
-        write_file_atomically(options.frame_times, nlohmann::json({{"orbits_frame_ms", w->frame_ms}}).dump() + "\n");
+        write_file_atomically(options.frame_times,
+                              nlohmann::json({{"orbits_frame_ms", w->frame_ms}}).dump() + "\n");
       } catch (...) {
-        std::fprintf(stderr, "wiresculpt-studio: %s\n", describe_error(std::current_exception()).c_str());
+        std::fprintf(stderr, "wiresculpt-studio: %s\n",
+                     describe_error(std::current_exception()).c_str());
         code = 2;
       }
     }

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Scripted sessions of wiresculpt-studio under Xvfb with Mesa's software OpenGL (docs/studio.md):
-generate, switch candidates, edit, undo and redo, fabricate, export and orbit, asserting on the
-session's state (the script's "state" files) and on the screenshots (check_shots.py).
+generate, switch candidates, edit, undo and redo (also by Ctrl+Z and Ctrl+Shift+Z sent as the
+keyboard sends them), open a dropped file, fabricate, export and orbit, asserting on the session's
+state (the script's "state" files) and on the screenshots (check_shots.py).
 
 usage: test_scripted.py --studio BIN (--model FILE | --shared NAME) --work DIR [--failures]
 Exit 77 (skipped) when xvfb-run or the shared model is missing.
@@ -45,8 +46,9 @@ def obj_vertices(path):
 
 def run_studio(studio, work, model, script, window="1280x800"):
     (work / "script.json").write_text(json.dumps(script, indent=1))
-    cmd = ["xvfb-run", "-a", "-s", "-screen 0 1400x900x24", str(studio), str(model),
-           "--script", str(work / "script.json"), "--window", window]
+    cmd = ["xvfb-run", "-a", "-s", "-screen 0 1400x900x24", str(studio)]
+    cmd += [str(model)] if model else []  # None: a window without a model
+    cmd += ["--script", str(work / "script.json"), "--window", window]
     env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=str(work))
     return subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True, timeout=580)
 
@@ -124,22 +126,39 @@ def session_test(studio, work, model):
     r = run_studio(studio, work, model, [
         {"set": quick}, {"generate": {}},
         {"tool": "add site"}, {"click": [cx, cy]}, {"state": "k1.json"},
+        {"keys": "ctrl+z"}, {"state": "z1.json"},
+        {"keys": "ctrl+shift+z"}, {"state": "z2.json"},
         {"undo": {}},
         {"tool": "lock piece"}, {"click": [wx, wy]}, {"state": "k2.json"},
         {"undo": {}},
         {"drag_wire": [wx, wy, cx, cy]}, {"state": "k3.json"},
         {"tool": "remove site"}, {"click": [390, 10]},
     ])
-    if r.returncode != 2 or "action 14 (click)" not in r.stderr:
+    if r.returncode != 2 or "action 18 (click)" not in r.stderr:
         fail(f"clicks: exit {r.returncode}, {r.stderr!r}")
     k1, k2 = load(work, "k1.json"), load(work, "k2.json")
     if [e["op"] for e in k1["edits"]] != ["add_site"]:
         fail(f"a click with the add-site tool: {k1['edits']}")
     if [e["op"] for e in k2["edits"]] != ["lock"]:
         fail(f"a click on the wire with the lock tool: {k2['edits']}")
+    # Ctrl+Z and Ctrl+Shift+Z in the viewport undo and redo, as the keyboard sends them.
+    z1, z2 = load(work, "z1.json"), load(work, "z2.json")
+    if z1["edits"] or not z1["can_redo"]:
+        fail(f"ctrl+z after the click: {z1['edits']}")
+    if [e["op"] for e in z2["edits"]] != ["add_site"] or z2["edited"]["E"] != k1["edited"]["E"]:
+        fail(f"ctrl+shift+z: {z2['edits']}")
     k3 = load(work, "k3.json")
     if [e["op"] for e in k3["edits"]] != ["drag"]:
         fail(f"the wire dragged to the viewport's centre: {k3['edits']}")
+
+    # A model dropped on a window started without one is opened, as from File > Open.
+    r = run_studio(studio, work, None, [{"drop": [str(model)]}, {"state": "d1.json"},
+                                        {"drop": [str(work / "no-such-model.obj")]}])
+    d1 = load(work, "d1.json")
+    if not d1["open"] or Path(d1["model"]).resolve() != Path(model).resolve():
+        fail(f"a dropped model: {d1}")
+    if r.returncode != 2 or "action 3 (drop)" not in r.stderr or "no-such-model.obj" not in r.stderr:
+        fail(f"a dropped file that is not there: exit {r.returncode}, {r.stderr!r}")
 
     # The check sees the wire, not just any picture: without the wire drawn it fails.
     c = subprocess.run([sys.executable, str(HERE / "check_shots.py"), str(work / "no_wire.png"),
