@@ -143,6 +143,22 @@ class Cholmod {
   Cholmod() {
     single_threaded_blas();
     cholmod_start(&common_);
+    common_.print = 0;  // the library never prints: failures come back as SolverError
+  }
+
+  // OpenBLAS built without threads (Debian's libopenblas0-serial) is not safe to call from two
+  // threads at once: two factorizations side by side came out wrong or "not positive definite"
+  // (measured with that package as the system BLAS, reproduced with CHOLMOD alone in C). The
+  // reference BLAS and OpenBLAS's threaded builds are. Where the BLAS is the sequential OpenBLAS,
+  // every CHOLMOD call that reaches it holds this lock; elsewhere the lock is not taken.
+  static std::unique_lock<std::mutex> blas_lock() {
+    static const bool sequential_openblas = [] {
+      using GetParallel = int (*)();
+      auto* f = reinterpret_cast<GetParallel>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"));
+      return f != nullptr && f() == 0;
+    }();
+    static std::mutex m;
+    return sequential_openblas ? std::unique_lock<std::mutex>(m) : std::unique_lock<std::mutex>();
   }
 
   // CHOLMOD's supernodal factorization calls BLAS. Where the system BLAS is OpenBLAS, its own
@@ -187,6 +203,7 @@ class Cholmod {
     common_.nmethods = 1;
     common_.method[0].ordering = CHOLMOD_AMD;
     common_.postorder = 1;
+    const std::unique_lock<std::mutex> lock = blas_lock();
     factor_ = cholmod_analyze(&a, &common_);
     if (!factor_)
       throw SolverError("CHOLMOD analysis failed (status " + std::to_string(common_.status) + ")");
@@ -202,6 +219,7 @@ class Cholmod {
     if (B.cols() > 1) return sweep_.solve(B);
     cholmod_common common;
     cholmod_start(&common);
+    common.print = 0;
     cholmod_dense b{};
     b.nrow = static_cast<std::size_t>(B.rows());
     b.ncol = static_cast<std::size_t>(B.cols());
@@ -210,7 +228,11 @@ class Cholmod {
     b.x = const_cast<double*>(B.data());  // read only
     b.xtype = CHOLMOD_REAL;
     b.dtype = CHOLMOD_DOUBLE;
-    cholmod_dense* x = cholmod_solve(CHOLMOD_A, factor_, &b, &common);
+    cholmod_dense* x = nullptr;
+    {
+      const std::unique_lock<std::mutex> lock = blas_lock();
+      x = cholmod_solve(CHOLMOD_A, factor_, &b, &common);
+    }
     if (!x) {
       const int status = common.status;
       cholmod_finish(&common);
