@@ -142,13 +142,16 @@ TEST(Landmarks, EllipsoidSitesAreTheEndsOfTheLongAxis) {
   // turns by less than a tenth of a cap (about 0.08), so with the defaults they come in as the
   // farthest-point fill-ins, which are the ends of the long axis as well.
   expect_ends(detect_landmarks(mesh));
-  // A lower threshold finds them as extremities.
+  // A lower threshold finds them as extremities. Their drop to the rim is 0.017-0.026 depending
+  // on the last bits of the field (the farthest-point samples of a symmetric shape break ties by
+  // rounding; it differs between the reference BLAS and OpenBLAS), so the threshold is well
+  // below that.
   LandmarkOptions options;
   options.min_count = 0;
-  options.max_val = 0.02;
+  options.max_val = 0.01;
   const LandmarkSet detected = detect_landmarks(mesh, options);
   expect_ends(detected);
-  for (const Landmark& l : detected.sites) EXPECT_GT(l.prominence, 0.02);
+  for (const Landmark& l : detected.sites) EXPECT_GT(l.prominence, 0.01);
 }
 
 TEST(Landmarks, ConcaveCandidatesAreSkipped) {
