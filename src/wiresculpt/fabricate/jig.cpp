@@ -52,7 +52,7 @@ constexpr double kMaxArm = 15.0;     // a side clip's arm: at most this longer t
 // The sizes of a clip for this wire. The body's section is the rectangle from -left to right
 // across the wire (along mouth × tangent) and from bottom to top along the mouth, about the
 // wire's centre; at a tight bend the side on the inside of the bend and the bottom may be
-// narrower than the nominal half_width (fit_clip).
+// narrower than the nominal half_width (clip_fits, body_clearance).
 struct ClipShape {
   double r_wire = 0.0, r_groove = 0.0, wall = 0.0, half_width = 0.0, bottom = 0.0, top = 0.0;
   double left = 0.0, right = 0.0;
@@ -219,11 +219,11 @@ double section_distance(const WireSamples& w, int j, const Vec3& toward, const C
 }
 
 // The smallest gap between the clip body at sample i (its sections at the samples it holds, as
-// slabs as thick as their spacing) and the wire beyond the grip. Where the wire leaves the body (within
-// kCutterOver + the clearance + 1 mm of the grip's ends) it only has to move away from the body
-// at least half as fast as along a straight wire; wire that turns back there is -infinity. Where
-// the closest wire is beside the body, the side facing it is narrowed (down to the thinnest wall,
-// shape.min_side) until it clears, in up to three rounds.
+// slabs as thick as their spacing) and the wire beyond the grip. Where the wire leaves the body
+// (within kCutterOver + the clearance + 1 mm of the grip's ends) it only has to move away from the
+// body at least half as fast as along a straight wire; wire that turns back there is -infinity.
+// Where the closest wire is beside the body, the side facing it is narrowed (down to the thinnest
+// wall, shape.min_side) until it clears, in up to three rounds.
 double body_clearance(const WireSamples& w, int i, double grip, const Vec3& toward,
                       ClipShape& shape, const JigOptions& o) {
   const int n = static_cast<int>(w.p.size());
@@ -505,12 +505,18 @@ std::vector<int> walk(const std::vector<int>& ok, const WireSamples& w, int firs
   return chosen;
 }
 
-double largest_gap(const std::vector<int>& chosen, const WireSamples& w) {
+// The longest arc between consecutive chosen samples; `from`, when given, is the position in
+// `chosen` where the first such arc starts.
+double largest_gap(const std::vector<int>& chosen, const WireSamples& w,
+                   std::size_t* from = nullptr) {
   double g = 0.0;
   for (size_t k = 0; k < chosen.size(); ++k) {
     double d = w.s[chosen[(k + 1) % chosen.size()]] - w.s[chosen[k]];
     if (d <= 0.0) d += w.length;
-    g = std::max(g, d);
+    if (d > g) {
+      g = d;
+      if (from) *from = k;
+    }
   }
   return g;
 }
@@ -1064,17 +1070,11 @@ std::vector<int> choose_supports(const ClosedBSpline& wire, const WireSamples& w
   std::sort(best.begin(), best.end());
   held.clear();
   for (int i : best) held.push_back(std::move(made.at(i)));
-  jig.largest_span_mm = largest_gap(best, w);
-  for (size_t k = 0; k < best.size(); ++k) {
-    const int a = best[k], b = best[(k + 1) % best.size()];
-    const double d = w.s[b] - w.s[a] + (w.s[b] <= w.s[a] ? w.length : 0.0);
-    if (d >= jig.largest_span_mm - 1e-9) {
-      jig.largest_span_from_mm = w.s[a], jig.largest_span_to_mm = w.s[b];
-      break;
-    }
-  }
-  if (jig.largest_span_mm > jig.span_limit_mm + 1e-9)
-    jig.notes.push_back(span_note(w, clip, o, jig));
+  std::size_t from = 0;
+  jig.largest_span_mm = largest_gap(best, w, &from);
+  jig.largest_span_from_mm = w.s[best[from]];
+  jig.largest_span_to_mm = w.s[best[(from + 1) % best.size()]];
+  if (!jig.span_met()) jig.notes.push_back(span_note(w, clip, o, jig));
   return best;
 }
 

@@ -84,12 +84,13 @@ struct JigPart {
 };
 
 struct Jig {
-  TriMesh solid;                     // the one solid (the whole, assembled), outward-oriented
-  std::vector<JigSupport> supports;  // by arc length
-  double largest_span_mm = 0.0;      // the longest arc between consecutive clip centres
+  TriMesh solid;                      // the one solid (the whole, assembled), outward-oriented
+  std::vector<JigSupport> supports;   // by arc length
+  double largest_span_mm = 0.0;       // the longest arc between consecutive clip centres
   double largest_span_from_mm = 0.0;  // where it starts and ends, arc length from the start
   double largest_span_to_mm = 0.0;    // (to < from when it runs past the start)
-  double span_limit_mm = 0.0;        // the span asked for (or its default)
+  double span_limit_mm = 0.0;         // the span asked for (or its default)
+  bool span_met() const { return largest_span_mm <= span_limit_mm + 1e-9; }
   double groove_diameter_mm = 0.0;
   double volume_mm3 = 0.0;
   BoundingBox box;

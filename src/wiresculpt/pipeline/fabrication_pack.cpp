@@ -446,7 +446,7 @@ nlohmann::json write_fabrication_pack(const ClosedBSpline& wire, const Fabricati
   std::optional<Jig> jig;
   if (params.jig) {
     jig = make_jig(f.wire_mm, up_vector(frame.up), jig_options, progress);
-    if (jig->largest_span_mm > jig->span_limit_mm && !f.tight_spots.empty() && !f.relaxed)
+    if (!jig->span_met() && !f.tight_spots.empty() && !f.relaxed)
       jig->notes.push_back(
           "the wire has " + std::to_string(f.tight_spots.size()) + " tight spot" +
           (f.tight_spots.size() > 1 ? "s" : "") +
