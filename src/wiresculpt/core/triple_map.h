@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -68,5 +69,17 @@ class TripleMap {
   std::vector<int> values_;
   std::size_t mask_ = 0, size_ = 0;
 };
+
+// The key of a point's coordinates for TripleMap: equal for equal coordinates (-0 and +0 are the
+// same point), different otherwise.
+inline TripleMap::Key coordinate_key(double x, double y, double z) {
+  TripleMap::Key key;
+  const double c[3] = {x, y, z};
+  for (int k = 0; k < 3; ++k) {
+    const double v = c[k] == 0.0 ? 0.0 : c[k];
+    std::memcpy(&key[k], &v, sizeof v);
+  }
+  return key;
+}
 
 }  // namespace ws

@@ -1,5 +1,5 @@
 // STL, ASCII and binary. STL stores every triangle with its own three corners; the reader makes
-// corners with bitwise equal coordinates one vertex (about a sixth of the corners for a closed
+// corners with equal coordinates one vertex (about a sixth of the corners for a closed
 // mesh), so the mesh comes out indexed and repair welds only what is near but not equal.
 //
 // Binary or ASCII is decided by content, not by the leading "solid": many binary exporters begin
@@ -9,7 +9,6 @@
 // anything else is taken as binary and checked against that size (truncated: byte offset).
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include "wiresculpt/core/triple_map.h"
@@ -19,16 +18,14 @@ namespace ws::io_detail {
 
 namespace {
 
-// The vertex of each corner: a corner whose coordinates equal an earlier one's bit for bit is
-// that vertex again.
+// The vertex of each corner: a corner whose coordinates equal an earlier one's is that vertex
+// again.
 class Corners {
  public:
   Corners(MeshBuilder& out, std::size_t expected) : out_(out), index_(expected) {}
   int add(double x, double y, double z) {
-    const double c[3] = {x, y, z};
-    TripleMap::Key key;
-    for (int k = 0; k < 3; ++k) std::memcpy(&key[k], &c[k], sizeof(double));
-    const auto [vertex, added] = index_.emplace(key, static_cast<int>(out_.num_vertices()));
+    const auto [vertex, added] =
+        index_.emplace(coordinate_key(x, y, z), static_cast<int>(out_.num_vertices()));
     if (added) out_.add_vertex(x, y, z);
     return *vertex;
   }

@@ -13,7 +13,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <numeric>
 #include <set>
@@ -96,15 +95,8 @@ std::vector<int> weld_vertices(const Eigen::MatrixX3d& V, const std::vector<char
     TripleMap exact(static_cast<std::size_t>(n) / 8 + 1024);
     for (int i = 0; i < n; ++i) {
       if (!use[i]) continue;
-      std::array<std::int64_t, 3> key;
-      for (int k = 0; k < 3; ++k) {
-        double x = V(i, k);
-        if (x == 0.0) x = 0.0;  // -0 and +0 are the same point
-        std::int64_t bits;
-        std::memcpy(&bits, &x, sizeof bits);
-        key[k] = bits;
-      }
-      auto [rep, inserted] = exact.emplace(key, static_cast<int>(rep_vertex.size()));
+      auto [rep, inserted] = exact.emplace(coordinate_key(V(i, 0), V(i, 1), V(i, 2)),
+                                           static_cast<int>(rep_vertex.size()));
       if (inserted) rep_vertex.push_back(i);
       rep_of[i] = *rep;
     }
