@@ -141,37 +141,35 @@ class EigenLdlt {
 class Cholmod {
  public:
   Cholmod() {
-    single_threaded_blas();
+    sequential_openblas();  // probes OpenBLAS once and sets its threads
     cholmod_start(&common_);
     common_.print = 0;  // the library never prints: failures come back as SolverError
   }
 
-  // OpenBLAS built without threads (Debian's libopenblas0-serial) is not safe to call from two
-  // threads at once: two factorizations side by side came out wrong or "not positive definite"
-  // (measured with that package as the system BLAS, reproduced with CHOLMOD alone in C). The
-  // reference BLAS and OpenBLAS's threaded builds are. Where the BLAS is the sequential OpenBLAS,
-  // every CHOLMOD call that reaches it holds this lock; elsewhere the lock is not taken.
-  static std::unique_lock<std::mutex> blas_lock() {
-    static const bool sequential_openblas = [] {
-      using GetParallel = int (*)();
-      auto* f = reinterpret_cast<GetParallel>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"));
-      return f != nullptr && f() == 0;
-    }();
-    static std::mutex m;
-    return sequential_openblas ? std::unique_lock<std::mutex>(m) : std::unique_lock<std::mutex>();
-  }
-
-  // CHOLMOD's supernodal factorization calls BLAS. Where the system BLAS is OpenBLAS, its own
-  // threads compete with ours (we factor the heat and Poisson systems side by side and solve
-  // batches in parallel): measured on 2 cores, 50k vertices, set-up 705 ms with OpenBLAS's
-  // threads against 540 ms with one. The reference BLAS has no such call and is left alone.
-  static void single_threaded_blas() {
-    static std::once_flag once;
-    std::call_once(once, [] {
+  // CHOLMOD's supernodal factorization calls BLAS. Where the system BLAS is OpenBLAS:
+  // - its own threads compete with ours (we factor the heat and Poisson systems side by side and
+  //   solve batches in parallel): measured on 2 cores, 50k vertices, set-up 705 ms with
+  //   OpenBLAS's threads against 540 ms with one, so they are set to one;
+  // - built without threads (Debian's libopenblas0-serial) it is not safe to call from two
+  //   threads at once: two factorizations side by side came out wrong or "not positive definite"
+  //   (measured with that package as the system BLAS, reproduced with CHOLMOD alone in C), so
+  //   every CHOLMOD call that reaches it holds blas_lock(). The reference BLAS and OpenBLAS's
+  //   threaded builds are safe; the lock is not taken with them.
+  // Probed once; true for the sequential OpenBLAS.
+  static bool sequential_openblas() {
+    static const bool sequential = [] {
       using SetThreads = void (*)(int);
+      using GetParallel = int (*)();
       if (auto* f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
         f(1);
-    });
+      auto* g = reinterpret_cast<GetParallel>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"));
+      return g != nullptr && g() == 0;
+    }();
+    return sequential;
+  }
+  static std::unique_lock<std::mutex> blas_lock() {
+    static std::mutex m;
+    return sequential_openblas() ? std::unique_lock<std::mutex>(m) : std::unique_lock<std::mutex>();
   }
   ~Cholmod() {
     if (factor_) cholmod_free_factor(&factor_, &common_);
