@@ -271,6 +271,36 @@ TEST(Jig, SideClipsHoldASteepLoop) {
   std::filesystem::remove_all(stl.parent_path());
 }
 
+// A closed outline in the plane drawn piece by piece (points 0.5 mm apart along straight pieces,
+// 16 along a half circle), as a closed spline lying nearly flat: each point the mean of itself and
+// its two neighbours (corners rounded a little), lifted a little out of the plane so that the
+// clips' tops are not all coplanar.
+struct FlatOutline {
+  std::vector<Vec2> pts;
+  void line(const Vec2& a, const Vec2& b) {
+    const int n = static_cast<int>(std::ceil((b - a).norm() / 0.5));
+    for (int k = 0; k < n; ++k) pts.push_back(a + (b - a) * (static_cast<double>(k) / n));
+  }
+  // About `centre`, of radius r, from the angle `from`, anticlockwise (way +1) or clockwise (-1).
+  void half_circle(const Vec2& centre, double r, double from, double way) {
+    for (int k = 0; k < 16; ++k) {
+      const double a = from + way * M_PI * k / 16.0;
+      pts.push_back(centre + r * Vec2(std::cos(a), std::sin(a)));
+    }
+  }
+  ClosedBSpline spline() const {
+    const int n = static_cast<int>(pts.size());
+    Eigen::MatrixX3d P(n, 3);
+    for (int i = 0; i < n; ++i) {
+      Vec2 sum = Vec2::Zero();
+      for (int k = -1; k <= 1; ++k) sum += pts[((i + k) % n + n) % n];
+      const Vec2 q = sum / 3.0;
+      P.row(i) << q.x(), q.y(), 0.02 * q.x() + 0.01 * q.y();
+    }
+    return make_closed_bspline(P);
+  }
+};
+
 // A flat loop with a narrow hairpin lying on the plate: the legs 4.7 mm apart, so that each
 // crowds the other (a clip body 2.1 mm to the side of one leg would come within 2 mm of the
 // other), and its tip bent to a radius of about 2.4 mm, where a clip of the nominal section
@@ -284,27 +314,11 @@ ClosedBSpline hairpin_loop(double half_gap, double tip_x = 45.0) {
   const std::vector<Vec2> corners{{20.0, -half_gap}, {20.0, -30.0}, {-30.0, -30.0},
                                   {-30.0, 30.0},     {20.0, 30.0},  {20.0, half_gap},
                                   {tip_x, half_gap}};
-  std::vector<Vec2> pts;
-  auto line = [&](const Vec2& a, const Vec2& b) {
-    const int n = static_cast<int>(std::ceil((b - a).norm() / 0.5));
-    for (int k = 0; k < n; ++k) pts.push_back(a + (b - a) * (static_cast<double>(k) / n));
-  };
-  for (size_t k = 0; k + 1 < corners.size(); ++k) line(corners[k], corners[k + 1]);
-  for (int k = 0; k < 16; ++k) {
-    const double a = M_PI / 2.0 - M_PI * k / 16.0;
-    pts.emplace_back(tip_x + half_gap * std::cos(a), half_gap * std::sin(a));
-  }
-  line({tip_x, -half_gap}, {20.0, -half_gap});
-  const int n = static_cast<int>(pts.size());
-  Eigen::MatrixX3d P(n, 3);
-  for (int i = 0; i < n; ++i) {
-    Vec2 sum = Vec2::Zero();  // the square's corners rounded a little
-    for (int k = -1; k <= 1; ++k) sum += pts[((i + k) % n + n) % n];
-    const Vec2 q = sum / 3.0;
-    // A little out of the plane, so that the clips' tops are not all coplanar.
-    P.row(i) << q.x(), q.y(), 0.02 * q.x() + 0.01 * q.y();
-  }
-  return make_closed_bspline(P);
+  FlatOutline outline;
+  for (size_t k = 0; k + 1 < corners.size(); ++k) outline.line(corners[k], corners[k + 1]);
+  outline.half_circle({tip_x, 0.0}, half_gap, M_PI / 2.0, -1.0);
+  outline.line({tip_x, -half_gap}, {20.0, -half_gap});
+  return outline.spline();
 }
 
 TEST(Jig, ANarrowedClipHoldsATightHairpin) {
@@ -371,37 +385,16 @@ TEST(Jig, ANarrowedClipHoldsATightHairpin) {
 // 1.7 mm) and a side clip's arm would cross one, so the middle strand's clips are made thinner
 // on both sides, and it is held within the span with every clip clear of the other strands.
 ClosedBSpline meander(double gap) {
-  std::vector<Vec2> pts;
-  auto line = [&](const Vec2& a, const Vec2& b) {
-    const int n = static_cast<int>(std::ceil((b - a).norm() / 0.5));
-    for (int k = 0; k < n; ++k) pts.push_back(a + (b - a) * (static_cast<double>(k) / n));
-  };
-  // A half circle of radius gap / 2 from the angle `from`, anticlockwise (+1) or clockwise (-1).
-  auto turn = [&](const Vec2& centre, double from, double way) {
-    for (int k = 0; k < 16; ++k) {
-      const double a = from + way * M_PI * k / 16.0;
-      pts.push_back(centre + 0.5 * gap * Vec2(std::cos(a), std::sin(a)));
-    }
-  };
-  line({-20.0, -gap}, {80.0, -gap});
-  turn({80.0, -0.5 * gap}, -M_PI / 2.0, 1.0);  // round the right, from below to above
-  line({80.0, 0.0}, {0.0, 0.0});
-  turn({0.0, 0.5 * gap}, -M_PI / 2.0, -1.0);  // round the left, from below to above
-  for (const std::pair<Vec2, Vec2>& ab :
-       std::vector<std::pair<Vec2, Vec2>>{{{0.0, gap}, {100.0, gap}},
-                                          {{100.0, gap}, {100.0, -30.0}},
-                                          {{100.0, -30.0}, {-20.0, -30.0}},
-                                          {{-20.0, -30.0}, {-20.0, -gap}}})
-    line(ab.first, ab.second);
-  const int n = static_cast<int>(pts.size());
-  Eigen::MatrixX3d P(n, 3);
-  for (int i = 0; i < n; ++i) {
-    Vec2 sum = Vec2::Zero();  // the corners rounded a little
-    for (int k = -1; k <= 1; ++k) sum += pts[((i + k) % n + n) % n];
-    const Vec2 q = sum / 3.0;
-    P.row(i) << q.x(), q.y(), 0.02 * q.x() + 0.01 * q.y();
-  }
-  return make_closed_bspline(P);
+  FlatOutline outline;
+  outline.line({-20.0, -gap}, {80.0, -gap});
+  outline.half_circle({80.0, -0.5 * gap}, 0.5 * gap, -M_PI / 2.0, 1.0);  // round the right
+  outline.line({80.0, 0.0}, {0.0, 0.0});
+  outline.half_circle({0.0, 0.5 * gap}, 0.5 * gap, -M_PI / 2.0, -1.0);  // round the left
+  outline.line({0.0, gap}, {100.0, gap});
+  outline.line({100.0, gap}, {100.0, -30.0});
+  outline.line({100.0, -30.0}, {-20.0, -30.0});
+  outline.line({-20.0, -30.0}, {-20.0, -gap});
+  return outline.spline();
 }
 
 TEST(Jig, ClipsBetweenCloseStrandsAreNarrowed) {

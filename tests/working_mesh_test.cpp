@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <atomic>
-#include <string>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "support/mesh_checks.h"
@@ -255,6 +255,14 @@ TEST(WorkingMesh, ReportsProgressPerIterationAndCancels) {
   EXPECT_THROW(make_working_mesh(sphere, o, cancelled), Cancelled);
 }
 
+// The working mesh, with `reported` set when making it reported progress stage `stage`.
+WorkingMesh make_working_mesh_noting(const TriMesh& mesh, const WorkingMeshOptions& o,
+                                     std::string_view stage, bool& reported) {
+  Progress progress;
+  progress.on_progress = [&](std::string_view s, double) { reported = reported || s == stage; };
+  return make_working_mesh(mesh, o, progress);
+}
+
 // A dense input (16k vertices for an expected ~1.1k) is thinned by edge collapses before
 // remeshing; the working mesh is the same in what matters as without the thinning: its size and
 // edge length, its vertices on the input surface, its topology, its triangles' quality.
@@ -262,11 +270,9 @@ TEST(WorkingMesh, DenseInputIsThinnedFirstWithTheSameResult) {
   const TriMesh sphere = test::octa_sphere(6);  // 16386 vertices
   WorkingMeshOptions o;
   o.resolution = 30.0;
-  std::vector<std::string> stages;
-  Progress progress;
-  progress.on_progress = [&](std::string_view stage, double) { stages.emplace_back(stage); };
-  const WorkingMesh thinned = make_working_mesh(sphere, o, progress);
-  EXPECT_NE(std::find(stages.begin(), stages.end(), "simplify"), stages.end());
+  bool simplified = false;
+  const WorkingMesh thinned = make_working_mesh_noting(sphere, o, "simplify", simplified);
+  EXPECT_TRUE(simplified);
   o.presimplify = false;
   const WorkingMesh direct = make_working_mesh(sphere, o);
   const double h = thinned.target_edge_length;
@@ -290,11 +296,9 @@ TEST(WorkingMesh, DenseCubeIsClusteredAndKeepsItsCreases) {
   TriMesh cube = test::rounded_box(100, 1.0, 1e-4);  // [-1, 1]^3, 100 x 100 quads a side
   WorkingMeshOptions o;
   o.resolution = 40.0;
-  std::vector<std::string> stages;
-  Progress progress;
-  progress.on_progress = [&](std::string_view stage, double) { stages.emplace_back(stage); };
-  const WorkingMesh w = make_working_mesh(cube, o, progress);
-  EXPECT_NE(std::find(stages.begin(), stages.end(), "simplify"), stages.end());
+  bool simplified = false;
+  const WorkingMesh w = make_working_mesh_noting(cube, o, "simplify", simplified);
+  EXPECT_TRUE(simplified);
   test::expect_same_topology(cube, w.mesh);
   EXPECT_NEAR(w.mean_edge_length, w.target_edge_length, 0.2 * w.target_edge_length);
   const Eigen::MatrixX3d n = face_normals(w.mesh);
