@@ -99,6 +99,25 @@ TEST(Clustering, DoesNotMergeTheTwoSidesOfAThinPart) {
   }
 }
 
+TEST(Clustering, ANoisySurfaceClustersAsACleanOneDoes) {
+  // Noise of a third of an edge length: a fifth of the edges are 60 degree creases face to face.
+  const TriMesh clean = test::octa_sphere(6);  // edges about 0.025
+  const TriMesh noisy = test::jittered(clean, 0.008, 5);
+  const ClusterOptions options{0.1, 60.0, 0.17};
+  const auto c = cluster_vertices(clean, options);
+  const auto n = cluster_vertices(noisy, options);
+  ASSERT_TRUE(c.has_value());
+  ASSERT_TRUE(n.has_value());
+  test::expect_same_topology(noisy, n->mesh);
+  // Judged at the scale asked for, the noise pins no vertex, so the noisy sphere is thinned as
+  // much as the clean one.
+  EXPECT_EQ(std::count(n->on_feature.begin(), n->on_feature.end(), 1), 0);
+  EXPECT_LT(n->mesh.num_vertices(), 1.3 * c->mesh.num_vertices());
+  // Judged face to face, it would pin most of them.
+  const auto pinned = cluster_vertices(noisy, {0.1, 60.0, 0.0});
+  if (pinned) EXPECT_GT(pinned->mesh.num_vertices(), 2 * c->mesh.num_vertices());
+}
+
 TEST(Clustering, BadCellIsAnOptionError) {
   EXPECT_THROW(cluster_vertices(test::octa_sphere(2), {0.0, 60.0}), OptionError);
   EXPECT_THROW(cluster_vertices(test::octa_sphere(2), {-1.0, 60.0}), OptionError);

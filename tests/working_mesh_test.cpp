@@ -310,5 +310,25 @@ TEST(WorkingMesh, DenseCubeIsClusteredAndKeepsItsCreases) {
   EXPECT_NEAR(surface_area(w.mesh), 24.0, 0.01 * 24.0);
 }
 
+// A scan's noise (a third of the input's edge length) is not a crease: the working mesh of a noisy
+// sphere has the size and the edge length of the clean sphere's, by either path (thinned first or
+// remeshed directly).
+TEST(WorkingMesh, ANoisySphereGetsTheWorkingMeshOfACleanOne) {
+  const TriMesh clean = test::octa_sphere(6);  // 16386 vertices, edges about 0.025
+  const TriMesh noisy = test::jittered(clean, 0.008, 7);
+  for (bool presimplify : {true, false}) {
+    WorkingMeshOptions o;
+    o.resolution = 30.0;
+    o.presimplify = presimplify;
+    const WorkingMesh c = make_working_mesh(clean, o);
+    const WorkingMesh n = make_working_mesh(noisy, o);
+    const double h = n.target_edge_length;
+    EXPECT_NEAR(n.mesh.num_vertices(), c.mesh.num_vertices(), 0.15 * c.mesh.num_vertices())
+        << "presimplify " << presimplify;
+    EXPECT_NEAR(n.mean_edge_length, h, 0.2 * h) << "presimplify " << presimplify;
+    test::expect_same_topology(clean, n.mesh);
+  }
+}
+
 }  // namespace
 }  // namespace ws

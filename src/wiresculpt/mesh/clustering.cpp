@@ -8,25 +8,22 @@
 
 #include "wiresculpt/core/error.h"
 #include "wiresculpt/core/union_find.h"
+#include "wiresculpt/mesh/creases.h"
 
 namespace ws {
 
 namespace {
 
-// Vertices on a boundary, a non-manifold edge or a crease: they are not clustered.
+// Vertices on a boundary, a non-manifold edge or a crease (mesh/creases.h): they are not
+// clustered. `noisy` is set as the crease test found the mesh.
 std::vector<char> pinned_vertices(const TriMesh& mesh, const EdgeTopology& topo,
-                                  double feature_angle_deg) {
-  const Eigen::MatrixX3d n = face_normals(mesh);
-  const double cos_crease = std::cos(feature_angle_deg * M_PI / 180.0);
+                                  const ClusterOptions& options, bool& noisy) {
+  const Creases creases = crease_edges(mesh, topo, {options.feature_angle, options.crease_scale});
+  noisy = creases.noisy;
   std::vector<char> pinned(static_cast<std::size_t>(mesh.num_vertices()), 0);
   for (int e = 0; e < topo.num_edges(); ++e) {
-    bool pin = topo.edge_face_count[e] != 2;
-    if (!pin && feature_angle_deg < 180.0) {
-      const Vec3 a = n.row(topo.edge_faces[e][0]), b = n.row(topo.edge_faces[e][1]);
-      // A degenerate face (zero normal) says nothing about a crease.
-      pin = a.squaredNorm() > 0.5 && b.squaredNorm() > 0.5 && a.dot(b) < cos_crease;
-    }
-    if (pin) pinned[topo.edges[e][0]] = pinned[topo.edges[e][1]] = 1;
+    if (topo.edge_face_count[e] != 2 || creases.edge[e])
+      pinned[topo.edges[e][0]] = pinned[topo.edges[e][1]] = 1;
   }
   return pinned;
 }
@@ -56,8 +53,7 @@ std::vector<int> defective_vertices(const TriMesh& mesh) {
     }
     bool ok = true;
     for (auto i = first; i != last && ok; ++i)
-      for (auto j = i + 1; j != last && ok; ++j)
-        ok = (*i)[0] != (*j)[0] && (*i)[1] != (*j)[1];
+      for (auto j = i + 1; j != last && ok; ++j) ok = (*i)[0] != (*j)[0] && (*i)[1] != (*j)[1];
     if (ok) {
       // Walk next -> previous from a corner whose next is nobody's previous (the start of an open
       // fan), else from any (a closed fan); a single fan is walked whole.
@@ -90,7 +86,6 @@ bool same_topology(const MeshTopology& a, const MeshTopology& b) {
   return a.components == b.components && a.boundary_loops == b.boundary_loops &&
          a.euler_characteristic == b.euler_characteristic;
 }
-
 
 // One clustering of `mesh` with the vertices in `pinned` left alone: the result, and for every
 // input vertex the result's vertex it became (-1 where all its faces collapsed).
@@ -173,17 +168,19 @@ Clustered cluster_once(const TriMesh& mesh, const EdgeTopology& topo,
 // vertices), and the next round tries again.
 constexpr int kMaxLevel = 3;
 constexpr int kMaxRounds = kMaxLevel + 4;
+// Rounds of neighbour averaging before the cells are chosen.
+constexpr int kKeySmoothing = 2;
 
 }  // namespace
 
-std::optional<ClusteredMesh> cluster_vertices(const TriMesh& mesh,
-                                              const ClusterOptions& options) {
+std::optional<ClusteredMesh> cluster_vertices(const TriMesh& mesh, const ClusterOptions& options) {
   if (!(options.cell > 0.0) || !std::isfinite(options.cell))
     throw OptionError("clustering: the cell size must be positive");
   const int nv = mesh.num_vertices(), nf = mesh.num_faces();
   if (nf == 0) return std::nullopt;
   const EdgeTopology topo(mesh);
-  const std::vector<char> feature = pinned_vertices(mesh, topo, options.feature_angle);
+  bool noisy = false;
+  const std::vector<char> feature = pinned_vertices(mesh, topo, options, noisy);
   std::vector<char> pinned = feature;
 
   // The cell of every vertex, as one 64-bit key: its level (the cell halved that many times) and
@@ -192,11 +189,31 @@ std::optional<ClusteredMesh> cluster_vertices(const TriMesh& mesh,
   const double finest = options.cell / (1 << kMaxLevel);
   if (((box.extent() / finest).array() + 1.0).maxCoeff() >= static_cast<double>(1 << 20))
     return std::nullopt;
+  // On a noisy mesh, cells are chosen by the positions after a few rounds of neighbour
+  // averaging, so the noise does not scatter the vertices of one patch of surface over
+  // neighbouring cells (which leaves many clusters non-manifold, to be clustered finer).
+  Eigen::MatrixX3d placed = mesh.V;
+  if (noisy) {
+    Eigen::MatrixX3d sum(nv, 3);
+    std::vector<int> degree(static_cast<std::size_t>(nv));
+    for (int r = 0; r < kKeySmoothing; ++r) {
+      sum.setZero();
+      std::fill(degree.begin(), degree.end(), 0);
+      for (const auto& [a, b] : topo.edges) {
+        sum.row(a) += placed.row(b);
+        sum.row(b) += placed.row(a);
+        ++degree[a];
+        ++degree[b];
+      }
+      for (int v = 0; v < nv; ++v)
+        if (!pinned[v] && degree[v] > 0) placed.row(v) = sum.row(v) / degree[v];
+    }
+  }
   std::vector<int> level(static_cast<std::size_t>(nv), 0);
   std::vector<std::uint64_t> key(static_cast<std::size_t>(nv));
   auto set_key = [&](int v) {
     const double cell = options.cell / (1 << level[v]);
-    const Vec3 c = ((mesh.vertex(v) - box.min) / cell).array().floor();
+    const Vec3 c = ((Vec3(placed.row(v)) - box.min) / cell).array().floor();
     key[v] = static_cast<std::uint64_t>(c[0]) | static_cast<std::uint64_t>(c[1]) << 20 |
              static_cast<std::uint64_t>(c[2]) << 40 | static_cast<std::uint64_t>(level[v]) << 60;
   };

@@ -3,7 +3,6 @@
 #include "wiresculpt/mesh/working_mesh.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/detect_features.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Constrained_placement.h>
@@ -24,6 +23,7 @@
 #include "wiresculpt/core/union_find.h"
 #include "wiresculpt/mesh/closest_point.h"
 #include "wiresculpt/mesh/clustering.h"
+#include "wiresculpt/mesh/creases.h"
 #include "wiresculpt/mesh/repair.h"
 
 namespace ws {
@@ -121,6 +121,8 @@ constexpr double kPresimplifyFactor = 8.0;
 // vertices to choose from. Measured on three 750k-860k inputs against the edge collapses alone:
 // landmarks within 1.2% of the diagonal, best E within 4% (docs/benchmark_notes.md).
 constexpr double kClusterCell = 0.6;
+// Creases are judged over the faces within this many h of each candidate edge (mesh/creases.h).
+constexpr double kCreaseScale = 1.0;
 
 void presimplify(SurfaceMesh& sm, SurfaceMesh::Property_map<SurfaceMesh::Edge_index, bool> ecm,
                  double h) {
@@ -162,8 +164,8 @@ double detail_edge_length(const TriMesh& mesh, double feature_angle_deg) {
     return Vec3((b - a).cross(c - a));
   };
   auto centroid = [&](int f) {
-    return Vec3((mesh.vertex(mesh.F(f, 0)) + mesh.vertex(mesh.F(f, 1)) + mesh.vertex(mesh.F(f, 2))) /
-                3.0);
+    return Vec3(
+        (mesh.vertex(mesh.F(f, 0)) + mesh.vertex(mesh.F(f, 1)) + mesh.vertex(mesh.F(f, 2))) / 3.0);
   };
   for (int e = 0; e < topo.num_edges(); ++e) {
     const double l = (mesh.vertex(topo.edges[e][0]) - mesh.vertex(topo.edges[e][1])).norm();
@@ -226,7 +228,8 @@ WorkingMesh make_working_mesh(const TriMesh& repaired, const WorkingMeshOptions&
   std::optional<ClusteredMesh> clustered;
   if (dense) {
     progress.report("simplify", 0.0);
-    clustered = cluster_vertices(repaired, {kClusterCell * h, options.feature_angle});
+    clustered =
+        cluster_vertices(repaired, {kClusterCell * h, options.feature_angle, kCreaseScale * h});
     progress.check_cancel();
   }
   const TriMesh& start = clustered ? clustered->mesh : repaired;
@@ -239,36 +242,40 @@ WorkingMesh make_working_mesh(const TriMesh& repaired, const WorkingMeshOptions&
     sm.add_vertex(Point(start.V(i, 0), start.V(i, 1), start.V(i, 2)));
   }
   for (int f = 0; f < start.num_faces(); ++f) {
-    const auto face =
-        sm.add_face(VertexIndex(static_cast<SurfaceMesh::size_type>(start.F(f, 0))),
-                    VertexIndex(static_cast<SurfaceMesh::size_type>(start.F(f, 1))),
-                    VertexIndex(static_cast<SurfaceMesh::size_type>(start.F(f, 2))));
+    const auto face = sm.add_face(VertexIndex(static_cast<SurfaceMesh::size_type>(start.F(f, 0))),
+                                  VertexIndex(static_cast<SurfaceMesh::size_type>(start.F(f, 1))),
+                                  VertexIndex(static_cast<SurfaceMesh::size_type>(start.F(f, 2))));
     if (face == SurfaceMesh::null_face()) {
       throw Error("working mesh: the input is not a manifold mesh (face " + std::to_string(f) +
                   "); repair it first");
     }
   }
+  // Boundary edges and creases are constraints: they may be split and collapsed (so they get
+  // edges of about h too) but never flipped, and their vertices are not relaxed, so every
+  // boundary vertex stays on the original boundary curve and creases stay sharp. Creases are
+  // judged at the scale h (mesh/creases.h), so a scan's noise does not pin its vertices.
+  auto ecm = sm.add_property_map<SurfaceMesh::Edge_index, bool>("e:ws_constrained", false).first;
+  {
+    const EdgeTopology topo(start);
+    // On a clustered surface, the small folds clustering leaves are not creases: only edges
+    // between two of the input's crease vertices (judged on the input) can be.
+    const std::vector<char> crease =
+        crease_edges(start, topo, {options.feature_angle, clustered ? 0.0 : kCreaseScale * h}).edge;
+    for (int e = 0; e < topo.num_edges(); ++e) {
+      const int a = topo.edges[e][0], b = topo.edges[e][1];
+      if (!crease[e] || (clustered && !(clustered->on_feature[a] && clustered->on_feature[b])))
+        continue;
+      const auto he = sm.halfedge(VertexIndex(static_cast<SurfaceMesh::size_type>(a)),
+                                  VertexIndex(static_cast<SurfaceMesh::size_type>(b)));
+      if (he != SurfaceMesh::null_halfedge()) ecm[sm.edge(he)] = true;
+    }
+  }
+  for (auto e : sm.edges())
+    if (sm.is_border(e)) ecm[e] = true;
   // Isolated vertices (none in a repaired mesh) would otherwise stay in the result.
   for (VertexIndex v : sm.vertices())
     if (sm.is_isolated(v)) sm.remove_vertex(v);
   sm.collect_garbage();
-
-  // Boundary edges and creases are constraints: they may be split and collapsed (so they get
-  // edges of about h too) but never flipped, and their vertices are not relaxed, so every
-  // boundary vertex stays on the original boundary curve and creases stay sharp.
-  auto ecm = sm.add_property_map<SurfaceMesh::Edge_index, bool>("e:ws_constrained", false).first;
-  if (options.feature_angle < 180.0) PMP::detect_sharp_edges(sm, options.feature_angle, ecm);
-  for (auto e : sm.edges())
-    if (sm.is_border(e)) ecm[e] = true;
-  // On a clustered surface, the small folds clustering leaves are not creases: only edges
-  // between two of the input's crease vertices can be.
-  if (clustered) {
-    for (auto e : sm.edges()) {
-      if (!ecm[e] || sm.is_border(e)) continue;
-      const auto a = sm.vertex(e, 0), b = sm.vertex(e, 1);
-      ecm[e] = clustered->on_feature[a.idx()] && clustered->on_feature[b.idx()];
-    }
-  }
 
   if (dense && !clustered) presimplify(sm, ecm, h);
   if (dense) progress.report("simplify", 1.0);
