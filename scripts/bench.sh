@@ -19,7 +19,7 @@ for exe in build/bin/*_bench; do
 done
 
 # Whole process against whole process, with peak memory: ~10k, 50k and 200k vertices.
-rm -f "$OUT"/whole_process_*.json "$OUT/serve.json" "$OUT/large_input.json"
+rm -f "$OUT"/whole_process_*.json "$OUT/serve.json" "$OUT"/large_input*.json
 if [ -f "$MODELS/nefertiti_49971v.obj" ]; then
   echo "bench: whole-process comparison with CGAL Heat_method_3"
   scripts/compare_cgal_heat.sh "$MODELS/blub_fish_10786v.obj" 100 3 > "$OUT/whole_process_10k.json"
@@ -36,6 +36,10 @@ if [ -f "$MODELS/nefertiti_49971v.obj" ]; then
   build/bin/subdivide_model "$MODELS/nefertiti_49971v.obj" "$OUT/nefertiti_800k.obj" 2
   scripts/compare_large_input.sh "$OUT/nefertiti_800k.obj" 3 > "$OUT/large_input.json"
   rm -f "$OUT/nefertiti_800k.obj"
+  echo "bench: the same with a scan's noise (a tenth of an edge length)"
+  build/bin/subdivide_model "$MODELS/nefertiti_49971v.obj" "$OUT/nefertiti_800k_noisy.obj" 2 0.1
+  scripts/compare_large_input.sh "$OUT/nefertiti_800k_noisy.obj" 3 > "$OUT/large_input_noisy.json"
+  rm -f "$OUT/nefertiti_800k_noisy.obj"
 else
   echo "bench: $MODELS/nefertiti_49971v.obj not found; skipping the whole-process comparison"
 fi

@@ -191,21 +191,27 @@ if os.path.exists(studio_path):
 
 li_path = os.path.join(out_dir, "large_input.json")
 if os.path.exists(li_path):
-    li = json.load(open(li_path))
-    runs = li["runs"]
     print("## Large inputs: `generate` on 800k vertices against CGAL's reader\n")
-    print(f"{os.path.basename(li['model'])} (nefertiti subdivided twice), "
-          f"`scripts/compare_large_input.sh`, runs interleaved in one run. Goals: `generate` at most "
-          "0.6x the time CGAL's `read_polygon_mesh` needs to read the file, and under 800 MB.\n")
-    print("| program | median s | all runs s | ratio to CGAL's read | peak memory MiB |")
-    print("|---|---|---|---|---|")
-    for label, name in (("cgal_read", "CGAL `read_polygon_mesh`"),
-                        ("generate", "`wiresculpt generate`"),
-                        ("baseline_generate", "baseline build")):
-        if label in runs:
-            r = runs[label]
-            print(f"| {name} | {r['median_s']:.2f} | {', '.join(f'{x:.2f}' for x in r['all_s'])} | "
-                  f"{r['ratio_to_cgal_read']:.1f} | {r['peak_rss_mib']:.0f} |")
+    print("nefertiti subdivided twice (799,506 vertices), and the same with a scan's noise (every "
+          "vertex moved by normally distributed noise of a tenth of the mean edge length per axis, "
+          "`subdivide_model ... 2 0.1`), `scripts/compare_large_input.sh`, runs interleaved in one "
+          "run. Goals: `generate` at most 0.6x the time CGAL's `read_polygon_mesh` needs to read the "
+          "file, and under 800 MB.\n")
+    print("| input | program | median s | all runs s | ratio to CGAL's read | peak memory MiB |")
+    print("|---|---|---|---|---|---|")
+    for path, input_name in ((li_path, "clean"),
+                             (os.path.join(out_dir, "large_input_noisy.json"), "noisy")):
+        if not os.path.exists(path):
+            continue
+        runs = json.load(open(path))["runs"]
+        for label, name in (("cgal_read", "CGAL `read_polygon_mesh`"),
+                            ("generate", "`wiresculpt generate`"),
+                            ("baseline_generate", "baseline build")):
+            if label in runs:
+                r = runs[label]
+                print(f"| {input_name} | {name} | {r['median_s']:.2f} | "
+                      f"{', '.join(f'{x:.2f}' for x in r['all_s'])} | "
+                      f"{r['ratio_to_cgal_read']:.1f} | {r['peak_rss_mib']:.0f} |")
     print()
 
 # Measurements made by hand (dated, with how they were made) live in docs/benchmark_notes.md and are
