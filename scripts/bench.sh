@@ -36,8 +36,8 @@ if [ -f "$MODELS/nefertiti_49971v.obj" ]; then
   build/bin/subdivide_model "$MODELS/nefertiti_49971v.obj" "$OUT/nefertiti_800k.obj" 2
   scripts/compare_large_input.sh "$OUT/nefertiti_800k.obj" 3 > "$OUT/large_input.json"
   rm -f "$OUT/nefertiti_800k.obj"
-  echo "bench: the same with a scan's noise (a tenth of an edge length)"
-  build/bin/subdivide_model "$MODELS/nefertiti_49971v.obj" "$OUT/nefertiti_800k_noisy.obj" 2 0.1
+  echo "bench: the same with a scan's noise (a fifth of an edge length)"
+  build/bin/subdivide_model "$MODELS/nefertiti_49971v.obj" "$OUT/nefertiti_800k_noisy.obj" 2 0.2
   scripts/compare_large_input.sh "$OUT/nefertiti_800k_noisy.obj" 3 > "$OUT/large_input_noisy.json"
   rm -f "$OUT/nefertiti_800k_noisy.obj"
 else

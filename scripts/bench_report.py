@@ -193,8 +193,8 @@ li_path = os.path.join(out_dir, "large_input.json")
 if os.path.exists(li_path):
     print("## Large inputs: `generate` on 800k vertices against CGAL's reader\n")
     print("nefertiti subdivided twice (799,506 vertices), and the same with a scan's noise (every "
-          "vertex moved by normally distributed noise of a tenth of the mean edge length per axis, "
-          "`subdivide_model ... 2 0.1`), `scripts/compare_large_input.sh`, runs interleaved in one "
+          "vertex moved by normally distributed noise of a fifth of the mean edge length per axis, "
+          "`subdivide_model ... 2 0.2`), `scripts/compare_large_input.sh`, runs interleaved in one "
           "run. Goals: `generate` at most 0.6x the time CGAL's `read_polygon_mesh` needs to read the "
           "file, and under 800 MB.\n")
     print("| input | program | median s | all runs s | ratio to CGAL's read | peak memory MiB |")

@@ -11,6 +11,8 @@
 #include <string>
 
 #include "support/models.h"
+#include "support/shapes.h"
+#include "wiresculpt/mesh/io.h"
 
 namespace ws {
 namespace {
@@ -36,6 +38,21 @@ TEST(Cli, InfoJsonReportsSpotCounts) {
   EXPECT_GT(j["working"]["mean_edge_length"].get<double>(), 0.0);
 }
 
+TEST(Cli, InfoSaysWhenTheSurfaceLooksNoisy) {
+  const std::filesystem::path dir = test::temp_dir("cli_noisy");
+  const std::filesystem::path noisy = dir / "noisy_sphere.obj";
+  write_obj(noisy, test::jittered(test::octa_sphere(6), 0.008));
+  const RunResult text = run_cli("info " + quoted(noisy) + " --progress none");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("noisy:"), std::string::npos) << text.out;
+  const RunResult j = run_cli("info " + quoted(noisy) + " --json --progress none");
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  EXPECT_TRUE(nlohmann::json::parse(j.out)["working"]["noisy"].get<bool>());
+  const RunResult spot = run_cli("info " + quoted(test::bundled_spot()) + " --progress none");
+  ASSERT_EQ(spot.exit_code, 0) << spot.err;
+  EXPECT_EQ(spot.out.find("noisy:"), std::string::npos) << spot.out;
+}
+
 TEST(Cli, InfoNoRemeshKeepsRepairedMesh) {
   const RunResult r =
       run_cli("info " + quoted(test::bundled_spot()) + " --json --no-remesh --progress none");
@@ -47,7 +64,8 @@ TEST(Cli, InfoNoRemeshKeepsRepairedMesh) {
 
 TEST(Cli, InfoResolutionModeAutoFollowsTheModel) {
   // The 2930-vertex Spot: the fixed default upsamples it to ~25k; auto stays near its own size.
-  const RunResult fixed = run_cli("info " + quoted(test::bundled_spot()) + " --json --progress none");
+  const RunResult fixed =
+      run_cli("info " + quoted(test::bundled_spot()) + " --json --progress none");
   const RunResult autom = run_cli("info " + quoted(test::bundled_spot()) +
                                   " --json --resolution-mode auto --progress none");
   ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
@@ -57,7 +75,8 @@ TEST(Cli, InfoResolutionModeAutoFollowsTheModel) {
   EXPECT_GT(n_fixed, 20000);
   EXPECT_GT(n_auto, 2930);
   EXPECT_LT(n_auto, 3 * 2930);
-  const RunResult bad = run_cli("info " + quoted(test::bundled_spot()) + " --resolution-mode coarse");
+  const RunResult bad =
+      run_cli("info " + quoted(test::bundled_spot()) + " --resolution-mode coarse");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("resolution-mode"), std::string::npos) << bad.err;
 }

@@ -327,6 +327,8 @@ TEST(WorkingMesh, ANoisySphereGetsTheWorkingMeshOfACleanOne) {
         << "presimplify " << presimplify;
     EXPECT_NEAR(n.mean_edge_length, h, 0.2 * h) << "presimplify " << presimplify;
     test::expect_same_topology(clean, n.mesh);
+    EXPECT_TRUE(n.noisy);
+    EXPECT_FALSE(c.noisy);
   }
 }
 

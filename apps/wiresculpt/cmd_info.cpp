@@ -55,7 +55,8 @@ nlohmann::json describe(const Model& m) {
                   {"triangles", m.working.mesh.num_faces()},
                   {"mean_edge_length", m.working.mean_edge_length},
                   {"target_edge_length", m.working.target_edge_length},
-                  {"remeshed", m.working.remeshed}};
+                  {"remeshed", m.working.remeshed},
+                  {"noisy", m.working.noisy}};
   j["warnings"] = m.input.warnings;
   return j;
 }
@@ -88,6 +89,10 @@ void print_text(const nlohmann::json& j) {
               w["vertices"].get<long long>(), w["triangles"].get<long long>(),
               w["mean_edge_length"].get<double>(),
               w["remeshed"].get<bool>() ? " (remeshed)" : " (not remeshed)");
+  if (w["noisy"].get<bool>())
+    std::printf(
+        "  noisy:     neighbouring faces turn sharply all over; creases were judged at the "
+        "working scale\n");
 }
 
 }  // namespace

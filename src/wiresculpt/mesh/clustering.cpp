@@ -225,7 +225,7 @@ std::optional<ClusteredMesh> cluster_vertices(const TriMesh& mesh, const Cluster
     const std::vector<int> bad = defective_vertices(c.mesh);
     if (bad.empty()) {
       if (!same_topology(mesh_topology(c.mesh), input_topology)) return std::nullopt;
-      ClusteredMesh out{std::move(c.mesh), {}};
+      ClusteredMesh out{std::move(c.mesh), {}, noisy};
       out.on_feature.assign(static_cast<std::size_t>(out.mesh.num_vertices()), 0);
       for (int v = 0; v < nv; ++v)
         if (feature[v] && c.vertex_of[v] >= 0) out.on_feature[c.vertex_of[v]] = 1;

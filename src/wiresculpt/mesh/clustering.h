@@ -20,6 +20,8 @@ struct ClusteredMesh {
   TriMesh mesh;
   // Per vertex: it lies on one of the input's boundaries or creases (and was kept where it was).
   std::vector<char> on_feature;
+  // The input looked noisy at the crease scale (mesh/creases.h).
+  bool noisy = false;
 };
 
 // Clusters the vertices of `mesh` on a grid of cubes of side `cell`: within a cell, vertices joined

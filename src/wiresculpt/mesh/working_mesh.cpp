@@ -259,8 +259,10 @@ WorkingMesh make_working_mesh(const TriMesh& repaired, const WorkingMeshOptions&
     const EdgeTopology topo(start);
     // On a clustered surface, the small folds clustering leaves are not creases: only edges
     // between two of the input's crease vertices (judged on the input) can be.
-    const std::vector<char> crease =
-        crease_edges(start, topo, {options.feature_angle, clustered ? 0.0 : kCreaseScale * h}).edge;
+    const Creases creases =
+        crease_edges(start, topo, {options.feature_angle, clustered ? 0.0 : kCreaseScale * h});
+    const std::vector<char>& crease = creases.edge;
+    out.noisy = clustered ? clustered->noisy : creases.noisy;
     for (int e = 0; e < topo.num_edges(); ++e) {
       const int a = topo.edges[e][0], b = topo.edges[e][1];
       if (!crease[e] || (clustered && !(clustered->on_feature[a] && clustered->on_feature[b])))

@@ -43,6 +43,8 @@ struct WorkingMesh {
   double target_edge_length = 0.0;  // h; 0 when not remeshed
   double mean_edge_length = 0.0;    // l-bar of `mesh`
   bool remeshed = false;
+  // The input looked noisy (mesh/creases.h): its creases were judged at the working scale.
+  bool noisy = false;
 };
 
 // The target edge length h that `options` give for `repaired` (its mode and resolution).
