@@ -39,13 +39,15 @@ Count count_creases(const TriMesh& m, const EdgeTopology& topo, const std::vecto
 long count(const std::vector<char>& flags) { return std::count(flags.begin(), flags.end(), 1); }
 
 TEST(Creases, ACleanCubesEdgesAreItsCreasesAtAnyScale) {
-  const TriMesh cube = test::rounded_box(20, 1.0, 1e-3);  // edges 0.1 long
+  // Edges 1/30 long, all shorter than twice the scales below but the plain test's: 720 creases
+  // in 64,800 edges (1.1%), as a fine model's sharp edges are a small share of its edges.
+  const TriMesh cube = test::rounded_box(60, 1.0, 1e-3);
   const EdgeTopology topo(cube);
-  for (double scale : {0.0, 0.3}) {
+  for (double scale : {0.0, 0.023, 0.1}) {
     const Creases c = crease_edges(cube, topo, {60.0, scale});
-    EXPECT_FALSE(c.noisy);  // 240 creases in 7200 edges, 3%
+    EXPECT_FALSE(c.noisy);
     const Count n = count_creases(cube, topo, c.edge, 1e-2);
-    EXPECT_GE(n.on_edges, 12 * 20) << "scale " << scale;
+    EXPECT_GE(n.on_edges, 12 * 60) << "scale " << scale;
     EXPECT_EQ(n.elsewhere, 0) << "scale " << scale;
   }
   // 180 degrees turns the test off.

@@ -38,8 +38,9 @@ Creases crease_edges(const TriMesh& mesh, const EdgeTopology& topo, const Crease
       }
     }
   }
-  out.noisy =
-      static_cast<double>(fine_candidates) > kCreaseNoisyShare * static_cast<double>(fine_interior);
+  out.noisy = fine_candidates >= kCreaseNoisyCount &&
+              static_cast<double>(fine_candidates) >
+                  kCreaseNoisyShare * static_cast<double>(fine_interior);
   if (!out.noisy) {
     for (int e : candidates) crease[e] = 1;
     return out;

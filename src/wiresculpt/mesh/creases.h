@@ -14,11 +14,13 @@ struct CreaseOptions {
   // Degrees: an edge is a crease candidate when its two faces' normals differ by at least this.
   double feature_angle = 60.0;
   // The scale of the test, in the mesh's units (the working mesh's edge length). It applies to
-  // candidates shorter than 2 `scale` on a noisy mesh only: one where more than
-  // kCreaseNoisyShare of the interior edges shorter than 2 `scale` are candidates (clean models
-  // have 0-2.2%, noise of a sixth of an edge length or more 8-50%); every other candidate is a
-  // crease, as with 0 (a longer edge's faces are the surface at the working scale, so a coarse
-  // model's creases stand however many there are). On a noisy mesh, the faces around a
+  // candidates shorter than 2 `scale` ("short") on a noisy mesh only: one with at least
+  // kCreaseNoisyCount short candidates, more than kCreaseNoisyShare of its short interior edges
+  // (the shared models have under 1.3%, or fewer than 10 short candidates; noise of a tenth of
+  // an edge length 4-5%, of a fifth or more 5-50%); every other candidate is a crease, as with
+  // 0. A longer edge's faces are the surface at the working scale, so a coarse model's creases
+  // stand however many there are, and a fine model's sharp edges are lines, a small share of
+  // its edges. On a noisy mesh, the faces around a
   // candidate are gathered in rings from the edge (those within `scale` of its midpoint, at
   // least kCreaseMinFaces and at most kCreaseSideFaces), split into its two sides by the plane
   // through the edge and their mean normal, and a plane is fitted to each side's face corners
@@ -29,7 +31,8 @@ struct CreaseOptions {
   double scale = 0.0;
 };
 
-inline constexpr double kCreaseNoisyShare = 0.05;
+inline constexpr double kCreaseNoisyShare = 0.02;
+inline constexpr std::size_t kCreaseNoisyCount = 100;
 inline constexpr std::size_t kCreaseMinFaces = 48;
 inline constexpr int kCreaseMinSideFaces = 12;
 inline constexpr double kCreaseFlatness = 0.3;
@@ -39,7 +42,7 @@ struct Creases {
   // Per edge of the topology: 1 where it is a crease. Boundary and non-manifold edges, and
   // edges next to a degenerate face, are never creases (callers treat those on their own).
   std::vector<char> edge;
-  // More than kCreaseNoisyShare of the interior edges shorter than 2 `scale` were candidates.
+  // The mesh is noisy at this scale (CreaseOptions::scale).
   bool noisy = false;
 };
 
