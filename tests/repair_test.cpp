@@ -367,6 +367,25 @@ TEST(Repair, RefusesNonFiniteCoordinates) {
   EXPECT_NE(refusal(m).find("infinite"), std::string::npos);
 }
 
+TEST(Repair, RefusesCoordinatesTooLargeToMeasure) {
+  // Finite, but the diagonal overflows: it used to weld every corner into one and say the faces
+  // were degenerate.
+  TriMesh m = tetra();
+  m.V *= 1e308;
+  EXPECT_NE(refusal(m).find("coordinates too large"), std::string::npos);
+  m = tetra();
+  m.V *= 1e40;
+  EXPECT_NE(refusal(m).find("coordinates too large"), std::string::npos);
+  m = tetra();
+  m.V *= 1e-40;
+  EXPECT_NE(refusal(m).find("coordinates too small"), std::string::npos);
+  for (double scale : {1e25, 1e-25}) {  // large or small, but measurable: repaired as it is
+    m = tetra();
+    m.V *= scale;
+    EXPECT_EQ(repair_mesh(m, "t.obj").mesh.num_faces(), 4) << scale;
+  }
+}
+
 TEST(Repair, RefusesOutOfRangeIndicesAndEmptyInput) {
   TriMesh m = tetra();
   m.F(1, 2) = 7;

@@ -25,6 +25,13 @@ namespace ws {
 
 namespace {
 
+// The largest and smallest span a model may have along its longest axis. Within these, the same
+// model at any scale gives the same landmarks and a best E within the remesher's rounding (Spot
+// scaled from 1e-40 to 1e35: 11 landmarks, E 0.96-1.01); beyond them, products of lengths in the
+// method overflow or underflow (at 1e-60 the best E came out 25 times too large, at 1e40 40% off).
+constexpr double kMaxModelExtent = 1e30;
+constexpr double kMinModelExtent = 1e-30;
+
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
 using SurfaceMesh = CGAL::Surface_mesh<Point>;
@@ -234,6 +241,19 @@ RepairResult repair_mesh(const TriMesh& mesh, const std::string& file, const Rep
     hi = hi.cwiseMax(mesh.vertex(i));
   }
   const double diag = (hi - lo).norm();
+  // Finite coordinates can still be too large to measure: areas, normals and every length of the
+  // method would overflow too.
+  const double span = (hi - lo).cwiseAbs().maxCoeff();
+  if (!std::isfinite(diag) || span > kMaxModelExtent) {
+    throw InputError(file,
+                     "coordinates too large: the model spans more than 1e30 units along an axis "
+                     "(scale it down first)");
+  }
+  if (span > 0.0 && span < kMinModelExtent) {
+    throw InputError(file,
+                     "coordinates too small: the model spans less than 1e-30 units along every "
+                     "axis (scale it up first)");
+  }
   const double tol = options.weld_tolerance * diag;
   // Welding runs over every vertex, so an unreferenced copy of a used vertex maps onto it.
   const std::vector<char> all(nv_in, 1);
