@@ -6,7 +6,6 @@
 //   subdivide_model IN OUT.{obj,ply,stl} [levels=1] [noise=0]
 #include <cstdio>
 #include <exception>
-#include <random>
 #include <string>
 
 #include "wiresculpt/mesh/io.h"
@@ -23,12 +22,7 @@ int main(int argc, char** argv) {
     const int levels = argc > 3 ? std::stoi(argv[3]) : 1;
     for (int i = 0; i < levels; ++i) m = ws::shapes::subdivide_midpoint(m);
     const double noise = argc > 4 ? std::stod(argv[4]) : 0.0;
-    if (noise > 0.0) {
-      std::mt19937 rng(1);
-      std::normal_distribution<double> offset(0.0, noise * ws::mean_edge_length(m));
-      for (int i = 0; i < m.num_vertices(); ++i)
-        for (int k = 0; k < 3; ++k) m.V(i, k) += offset(rng);
-    }
+    if (noise > 0.0) m = ws::shapes::jittered(m, noise * ws::mean_edge_length(m));
     const std::string out = argv[2];
     const std::string ext = out.size() > 4 ? out.substr(out.size() - 4) : "";
     if (ext == ".ply") {

@@ -41,7 +41,7 @@ TEST(Cli, InfoJsonReportsSpotCounts) {
 TEST(Cli, InfoSaysWhenTheSurfaceLooksNoisy) {
   const std::filesystem::path dir = test::temp_dir("cli_noisy");
   const std::filesystem::path noisy = dir / "noisy_sphere.obj";
-  write_obj(noisy, test::jittered(test::octa_sphere(6), 0.008));
+  write_obj(noisy, shapes::jittered(test::octa_sphere(6), 0.008));
   const RunResult text = run_cli("info " + quoted(noisy) + " --progress none");
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("noisy:"), std::string::npos) << text.out;

@@ -102,7 +102,7 @@ TEST(Clustering, DoesNotMergeTheTwoSidesOfAThinPart) {
 TEST(Clustering, ANoisySurfaceClustersAsACleanOneDoes) {
   // Noise of a third of an edge length: a fifth of the edges are 60 degree creases face to face.
   const TriMesh clean = test::octa_sphere(6);  // edges about 0.025
-  const TriMesh noisy = test::jittered(clean, 0.008, 5);
+  const TriMesh noisy = shapes::jittered(clean, 0.008, 5);
   const ClusterOptions options{0.1, 60.0, 0.17};
   const auto c = cluster_vertices(clean, options);
   const auto n = cluster_vertices(noisy, options);

@@ -65,7 +65,7 @@ TEST(Creases, ACoarseMeshsEdgesStandHoweverManyAreSharp) {
 
 TEST(Creases, NoiseIsNotACreaseAtTheWorkingScale) {
   // A sphere with edges about 0.05 long, every vertex moved by noise of a third of that.
-  const TriMesh sphere = test::jittered(test::octa_sphere(5), 0.015);
+  const TriMesh sphere = shapes::jittered(test::octa_sphere(5), 0.015);
   const EdgeTopology topo(sphere);
   const Creases per_edge = crease_edges(sphere, topo, {60.0, 0.0});
   const Creases scaled = crease_edges(sphere, topo, {60.0, 0.15});
@@ -78,7 +78,7 @@ TEST(Creases, NoiseIsNotACreaseAtTheWorkingScale) {
 
 TEST(Creases, ANoisyCubeKeepsPartOfItsEdges) {
   // Noise of a fifth of an edge length (0.05): 60 degree candidates all over the cube...
-  const TriMesh cube = test::jittered(test::rounded_box(40, 1.0, 1e-3), 0.01, 3);
+  const TriMesh cube = shapes::jittered(test::rounded_box(40, 1.0, 1e-3), 0.01, 3);
   const EdgeTopology topo(cube);
   const Creases per_edge = crease_edges(cube, topo, {60.0, 0.0});
   const Creases scaled = crease_edges(cube, topo, {60.0, 0.2});

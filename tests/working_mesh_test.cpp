@@ -315,7 +315,7 @@ TEST(WorkingMesh, DenseCubeIsClusteredAndKeepsItsCreases) {
 // remeshed directly).
 TEST(WorkingMesh, ANoisySphereGetsTheWorkingMeshOfACleanOne) {
   const TriMesh clean = test::octa_sphere(6);  // 16386 vertices, edges about 0.025
-  const TriMesh noisy = test::jittered(clean, 0.008, 7);
+  const TriMesh noisy = shapes::jittered(clean, 0.008, 7);
   for (bool presimplify : {true, false}) {
     WorkingMeshOptions o;
     o.resolution = 30.0;

@@ -277,14 +277,4 @@ inline TriMesh flipped_mesh(const TriMesh& base, int flips, unsigned seed = 1) {
   return make_mesh(V, F);
 }
 
-// `base` with every vertex moved by a normally distributed offset of standard deviation
-// `sigma` per axis: a scan's noise. The same seed gives the same mesh.
-inline TriMesh jittered(TriMesh base, double sigma, unsigned seed = 1) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, sigma);
-  for (int i = 0; i < base.num_vertices(); ++i)
-    for (int k = 0; k < 3; ++k) base.V(i, k) += noise(rng);
-  return base;
-}
-
 }  // namespace ws::test

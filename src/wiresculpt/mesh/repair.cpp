@@ -241,8 +241,7 @@ RepairResult repair_mesh(const TriMesh& mesh, const std::string& file, const Rep
     hi = hi.cwiseMax(mesh.vertex(i));
   }
   const double diag = (hi - lo).norm();
-  // Finite coordinates can still be too large to measure: areas, normals and every length of the
-  // method would overflow too.
+  // Finite coordinates can still be too large or small to measure (kMaxModelExtent).
   const double span = (hi - lo).cwiseAbs().maxCoeff();
   if (!std::isfinite(diag) || span > kMaxModelExtent) {
     throw InputError(file,

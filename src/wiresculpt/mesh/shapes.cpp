@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <random>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -175,6 +176,14 @@ TriMesh torus(int n_major, int n_minor, double R, double r) {
     }
   }
   return from_lists(vertices, faces);
+}
+
+TriMesh jittered(TriMesh mesh, double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  for (int i = 0; i < mesh.num_vertices(); ++i)
+    for (int k = 0; k < 3; ++k) mesh.V(i, k) += noise(rng);
+  return mesh;
 }
 
 }  // namespace ws::shapes

@@ -21,4 +21,8 @@ TriMesh torus(int n_major, int n_minor, double R, double r);
 // Loop-style midpoint subdivision without smoothing (each triangle into 4); positions unchanged.
 TriMesh subdivide_midpoint(const TriMesh& mesh);
 
+// `mesh` with every vertex moved by a normally distributed offset of standard deviation `sigma`
+// per axis: a scan's noise. The same seed gives the same mesh.
+TriMesh jittered(TriMesh mesh, double sigma, unsigned seed = 1);
+
 }  // namespace ws::shapes
